@@ -1,0 +1,66 @@
+"""The few things aiobt does differently on asyncio and on trio.
+
+Everything else goes through anyio.  What is here is chosen once, when a tree is
+entered, so the hot paths pay no dispatch:
+
+* :func:`pass_through_loop` lets every task that is ready to run take a step before the
+  tree ticks again after a yield.  asyncio runs ready callbacks first in, first out, so
+  one ``sleep(0)`` is enough.  trio runs each batch of ready tasks in a random order
+  (forward or reversed), so a task made ready just before the tree yields may run after
+  it; two checkpoints guarantee that every task ready at the first one has stepped
+  before the second returns.
+* :func:`thread_waker` returns a non-blocking, thread-safe way to run a callback in the
+  event loop (asyncio's ``call_soon_threadsafe``, trio's ``TrioToken.run_sync_soon``).
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Awaitable, Callable
+
+__all__ = ["current_backend", "pass_through_loop", "thread_waker"]
+
+
+def current_backend() -> str:
+    """Return ``"trio"`` inside a trio run, else ``"asyncio"``."""
+    trio = sys.modules.get("trio")
+    if trio is not None and trio.lowlevel.in_trio_task():
+        return "trio"
+    return "asyncio"
+
+
+def pass_through_loop(backend: str) -> Callable[[], Awaitable[None]]:
+    """Return a coroutine function that lets every ready task step once."""
+    if backend == "trio":
+        import trio
+
+        checkpoint = trio.lowlevel.checkpoint
+
+        async def trio_pass() -> None:
+            await checkpoint()
+            await checkpoint()
+
+        return trio_pass
+
+    import asyncio
+
+    sleep = asyncio.sleep
+
+    async def asyncio_pass() -> None:
+        await sleep(0)
+
+    return asyncio_pass
+
+
+def thread_waker(backend: str) -> Callable[[Callable[[], object]], object]:
+    """Return ``schedule(callback)``, callable from any thread, for the running loop."""
+    if backend == "trio":
+        import trio
+
+        token = trio.lowlevel.current_trio_token()
+        return token.run_sync_soon
+
+    import asyncio
+
+    loop = asyncio.get_running_loop()
+    return loop.call_soon_threadsafe

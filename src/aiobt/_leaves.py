@@ -1,0 +1,450 @@
+"""Leaf nodes: the classes users subclass to plug their own code into a tree.
+
+=================  ===============================  =========================================
+class              user code                        how it is run
+=================  ===============================  =========================================
+Condition          ``check()``, sync or async       every tick, awaited inline; never RUNNING
+SyncAction         ``run()``, sync or async         every tick, awaited inline; never RUNNING
+StatefulAction     ``on_start/on_running/on_halted``  BT.CPP's StatefulActionNode, inline
+Action             ``async def run()``              a task in the tree's task group
+=================  ===============================  =========================================
+
+An :class:`Action` is the coroutine-native leaf: its first tick starts ``run()`` as a
+task and the node is RUNNING; the tree keeps ticking (reactive parents re-check their
+conditions) while it runs.  When the task ends it emits the tree's wake-up signal and
+the next tick returns its result.  Halting cancels the task and waits until its
+``except``/``finally`` cleanup has finished.
+
+An exception from user code surfaces from the tick as a :class:`~aiobt.NodeError` that
+names the node, with the original exception as ``__cause__``.
+"""
+
+from __future__ import annotations
+
+import inspect
+from collections.abc import Awaitable, Callable
+from typing import Any, ClassVar, TypeVar, overload
+
+import anyio
+
+from ._exceptions import NodeError, NodeStatusError, TreeDefinitionError
+from ._node import LeafNode
+from ._status import FAILURE, IDLE, RUNNING, SUCCESS, Result, Status
+
+__all__ = [
+    "Action",
+    "Condition",
+    "FunctionAction",
+    "FunctionCondition",
+    "FunctionSyncAction",
+    "StatefulAction",
+    "SyncAction",
+    "action",
+    "condition",
+]
+
+_PENDING: Any = object()  # an Action's outcome while its task has not finished
+
+
+def _invalid(node: LeafNode, method: str, value: object, expected: str) -> NodeStatusError:
+    hint = ""
+    if value is None and "None" not in expected:
+        hint = " (did you forget a return statement?)"
+    return node._node_error(  # type: ignore[return-value]
+        f"{method} returned {value!r}{hint}; it must return {expected}", NodeStatusError
+    )
+
+
+async def _call_user(node: LeafNode, method: str, value: object) -> object:
+    """Await *value* if it is awaitable (user code may be sync or async)."""
+    if inspect.isawaitable(value):
+        try:
+            return await value
+        except NodeError:
+            raise
+        except Exception as exc:
+            raise node._node_error(f"{method} raised {type(exc).__name__}: {exc}") from exc
+    return value
+
+
+def _wrap_error(node: LeafNode, method: str, exc: Exception) -> NodeError:
+    if isinstance(exc, NodeError):
+        return exc
+    error = node._node_error(f"{method} raised {type(exc).__name__}: {exc}")
+    error.__cause__ = exc
+    return error
+
+
+class Condition(LeafNode):
+    """A leaf that checks something: SUCCESS or FAILURE, never RUNNING.
+
+    Override ``check()``; it may be a plain method or ``async def`` (awaited inline, so it
+    should be quick).  Return a bool or ``Status.SUCCESS``/``Status.FAILURE``.
+
+    Example::
+
+        class BatteryOk(aiobt.Condition):
+            def check(self) -> bool:
+                return battery.level > 20
+    """
+
+    __slots__ = ()
+    _tick_stores_status = True
+
+    def check(self) -> bool | Status | Awaitable[bool | Status]:
+        """Return True (SUCCESS) or False (FAILURE)."""
+        raise NotImplementedError(f"{type(self).__name__} must implement check()")
+
+    async def tick(self) -> Status:
+        """Call ``check()`` and store its result."""
+        try:
+            result: object = self.check()
+        except Exception as exc:
+            raise _wrap_error(self, "check()", exc) from exc
+        if result is True or result is SUCCESS:
+            status = SUCCESS
+        elif result is False or result is FAILURE:
+            status = FAILURE
+        else:
+            result = await _call_user(self, "check()", result)
+            if result is True or result is SUCCESS:
+                status = SUCCESS
+            elif result is False or result is FAILURE:
+                status = FAILURE
+            else:
+                raise _invalid(self, "check()", result, "a bool, Status.SUCCESS or Status.FAILURE")
+        self._set_status(status)
+        return status
+
+
+class SyncAction(LeafNode):
+    """An action that finishes within its tick: SUCCESS or FAILURE, never RUNNING.
+
+    Override ``run()`` (sync, or ``async def`` awaited inline).  Return SUCCESS/FAILURE,
+    a bool, or None for SUCCESS; returning RUNNING raises :class:`~aiobt.NodeStatusError`.
+    Like BT.CPP's SimpleActionNode, the node shows IDLE -> RUNNING before ``run()`` is
+    called, then RUNNING -> SUCCESS/FAILURE.
+    """
+
+    __slots__ = ()
+    _tick_stores_status = True
+
+    def run(self) -> Result | Awaitable[Result]:
+        """Do the work; return SUCCESS/FAILURE, a bool, or None for SUCCESS."""
+        raise NotImplementedError(f"{type(self).__name__} must implement run()")
+
+    async def tick(self) -> Status:
+        """Call ``run()`` and store its result."""
+        if self._status is IDLE:
+            self._set_status(RUNNING)
+        try:
+            result: object = self.run()
+        except Exception as exc:
+            raise _wrap_error(self, "run()", exc) from exc
+        if result is None or result is True or result is SUCCESS:
+            status = SUCCESS
+        elif result is False or result is FAILURE:
+            status = FAILURE
+        else:
+            result = await _call_user(self, "run()", result)
+            if result is None or result is True or result is SUCCESS:
+                status = SUCCESS
+            elif result is False or result is FAILURE:
+                status = FAILURE
+            elif result is RUNNING:
+                raise self._node_error(
+                    "a SyncAction must never return RUNNING; use an Action (async def run) "
+                    "or a StatefulAction for work that takes more than one tick",
+                    NodeStatusError,
+                )
+            else:
+                raise _invalid(self, "run()", result, "SUCCESS, FAILURE, a bool or None")
+        self._set_status(status)
+        return status
+
+
+class StatefulAction(LeafNode):
+    """BT.CPP's StatefulActionNode: an action driven tick by tick.
+
+    * ``on_start()`` is called on a tick from IDLE; return RUNNING, SUCCESS or FAILURE.
+    * ``on_running()`` is called on every tick while RUNNING; same results.
+    * ``on_halted()`` is called when the node is halted while RUNNING.
+
+    Each may be sync or ``async def`` (awaited inline).  A bool means SUCCESS/FAILURE.
+    A node left in SUCCESS/FAILURE (not yet reset by its parent) returns that status
+    again without calling either method.  StatefulActions never emit the wake-up signal
+    by themselves: call :meth:`wake` when something they wait for happens.
+    """
+
+    __slots__ = ("_halt_requested",)
+    _tick_stores_status = True
+
+    def __init__(self, *, name: str | None = None) -> None:
+        super().__init__(name=name)
+        self._halt_requested = False
+
+    def on_start(self) -> Status | bool | Awaitable[Status | bool]:
+        """Start the work; return RUNNING, SUCCESS or FAILURE."""
+        raise NotImplementedError(f"{type(self).__name__} must implement on_start()")
+
+    def on_running(self) -> Status | bool | Awaitable[Status | bool]:
+        """Continue the work; return RUNNING, SUCCESS or FAILURE."""
+        raise NotImplementedError(f"{type(self).__name__} must implement on_running()")
+
+    def on_halted(self) -> Awaitable[None] | None:
+        """Clean up after a halt while RUNNING (the default does nothing)."""
+        return None
+
+    @property
+    def is_halt_requested(self) -> bool:
+        """True once the node was halted, until its next start."""
+        return self._halt_requested
+
+    async def tick(self) -> Status:
+        """Call ``on_start()`` or ``on_running()`` and store the result."""
+        status = self._status
+        if status is IDLE:
+            self._halt_requested = False
+            method = "on_start()"
+            call: Callable[[], object] = self.on_start
+        elif status is RUNNING:
+            method = "on_running()"
+            call = self.on_running
+        else:
+            return status
+        try:
+            result = call()
+        except Exception as exc:
+            raise _wrap_error(self, method, exc) from exc
+        if result.__class__ is not Status and result.__class__ is not bool:
+            result = await _call_user(self, method, result)
+        if result is True:
+            result = SUCCESS
+        elif result is False:
+            result = FAILURE
+        if result is not RUNNING and result is not SUCCESS and result is not FAILURE:
+            raise _invalid(self, method, result, "RUNNING, SUCCESS, FAILURE or a bool")
+        assert isinstance(result, Status)
+        self._set_status(result)
+        return result
+
+    async def halt(self) -> None:
+        """Call ``on_halted()`` if RUNNING, then go IDLE."""
+        self._halt_requested = True
+        if self._status is RUNNING:
+            try:
+                await _call_user(self, "on_halted()", self.on_halted())
+            except Exception as exc:
+                raise _wrap_error(self, "on_halted()", exc) from exc
+        self.reset_status()
+
+
+class Action(LeafNode):
+    """A long-running action: ``async def run()`` runs as a task of the tree.
+
+    Return SUCCESS/FAILURE, a bool, or None for SUCCESS.  While ``run()`` awaits, the
+    node is RUNNING and the tree keeps ticking around it.  Halting the node cancels the
+    task; write cleanup as ordinary ``except``/``finally`` code (it may await) and never
+    swallow the cancellation::
+
+        class MoveTo(aiobt.Action):
+            async def run(self) -> bool:
+                try:
+                    return await robot.drive_to(goal)
+                finally:
+                    with anyio.CancelScope(shield=True):
+                        await robot.stop()
+    """
+
+    __slots__ = ("_done", "_halting", "_outcome", "_scope", "_task_alive")
+    _tick_stores_status = True
+
+    def __init__(self, *, name: str | None = None) -> None:
+        super().__init__(name=name)
+        self._outcome: Status | Exception = _PENDING
+        self._scope: anyio.CancelScope | None = None
+        self._done: anyio.Event | None = None
+        self._halting = False
+        self._task_alive = False
+
+    async def run(self) -> Result:
+        """Do the work; return SUCCESS/FAILURE, a bool, or None for SUCCESS."""
+        raise NotImplementedError(f"{type(self).__name__} must implement 'async def run(self)'")
+
+    async def tick(self) -> Status:
+        """Start ``run()`` as a task (from IDLE), or collect its result once it ended."""
+        status = self._status
+        if status is RUNNING:
+            outcome = self._outcome
+            if outcome is _PENDING:
+                return RUNNING
+            self._outcome = _PENDING
+            if outcome.__class__ is Status:
+                assert isinstance(outcome, Status)
+                self._set_status(outcome)
+                return outcome
+            self.reset_status()
+            assert isinstance(outcome, Exception)
+            raise _wrap_error(self, "run()", outcome) from outcome
+        if status is IDLE:
+            self.tree._spawn(self._run_task, self.path)
+            self._outcome = _PENDING
+            self._halting = False
+            self._done = None
+            self._task_alive = True
+            self._set_status(RUNNING)
+            return RUNNING
+        return status
+
+    async def _run_task(self) -> None:
+        outcome: Status | Exception = _PENDING
+        try:
+            if not self._halting:
+                with anyio.CancelScope() as scope:
+                    self._scope = scope
+                    result = await self.run()
+                    if result is None or result is True or result is SUCCESS:
+                        outcome = SUCCESS
+                    elif result is False or result is FAILURE:
+                        outcome = FAILURE
+                    else:
+                        expected = "SUCCESS, FAILURE, a bool or None"
+                        outcome = _invalid(self, "run()", result, expected)
+        except Exception as exc:
+            outcome = exc
+        finally:
+            self._scope = None
+            self._task_alive = False
+            if self._halting:
+                if outcome.__class__ is not Status and outcome is not _PENDING:
+                    self._outcome = outcome  # an error in the cleanup: halt() raises it
+                if self._done is not None:
+                    self._done.set()
+            elif outcome is not _PENDING:
+                self._outcome = outcome
+                tree = self._tree
+                if tree is not None:
+                    tree.wake()
+
+    async def halt(self) -> None:
+        """Cancel the running task, wait until its cleanup has finished, go IDLE."""
+        if self._task_alive:
+            self._halting = True
+            if self._scope is not None:
+                self._scope.cancel()
+            if self._done is None:
+                self._done = anyio.Event()
+            await self._done.wait()
+        outcome = self._outcome
+        self._outcome = _PENDING
+        self.reset_status()
+        if outcome is not _PENDING and outcome.__class__ is not Status:
+            assert isinstance(outcome, Exception)
+            if isinstance(outcome, NodeError):
+                raise outcome
+            error = self._node_error(
+                f"run() raised {type(outcome).__name__} before or while being halted: {outcome}"
+            )
+            raise error from outcome
+
+
+# -- function forms ---------------------------------------------------------------------
+
+
+class _FunctionNode(LeafNode):
+    """Shared constructor of the node types that ``@action``/``@condition`` create."""
+
+    _function: ClassVar[Callable[..., Any]]
+    _signature: ClassVar[inspect.Signature]
+
+    def __init__(self, *, name: str | None = None, **params: Any) -> None:
+        super().__init__(name=name)
+        try:
+            self._signature.bind(**params)
+        except TypeError as exc:
+            raise TreeDefinitionError(
+                f"node type {self.node_id!r} takes the parameters {self._signature}: {exc}"
+            ) from None
+        self._params = params
+
+
+class FunctionAction(_FunctionNode, Action):
+    """An :class:`Action` made by :func:`action` from an ``async def``."""
+
+    async def run(self) -> Result:
+        """Await the function with the node's parameters."""
+        result: Result = await self._function(**self._params)
+        return result
+
+
+class FunctionSyncAction(_FunctionNode, SyncAction):
+    """A :class:`SyncAction` made by :func:`action` from a plain function."""
+
+    def run(self) -> Result | Awaitable[Result]:
+        """Call the function with the node's parameters."""
+        result: Result = self._function(**self._params)
+        return result
+
+
+class FunctionCondition(_FunctionNode, Condition):
+    """A :class:`Condition` made by :func:`condition` from a function."""
+
+    def check(self) -> bool | Status | Awaitable[bool | Status]:
+        """Call the function with the node's parameters."""
+        result: bool | Status | Awaitable[bool | Status] = self._function(**self._params)
+        return result
+
+
+_N = TypeVar("_N", bound=_FunctionNode)
+
+
+def _node_type(base: type[_N], fn: Callable[..., Any]) -> type[_N]:
+    if not callable(fn):
+        raise TreeDefinitionError(f"@{base.__name__} needs a function, got {fn!r}")
+    namespace = {
+        "__module__": getattr(fn, "__module__", __name__),
+        "__qualname__": getattr(fn, "__qualname__", fn.__name__),
+        "__doc__": fn.__doc__,
+        "node_id": fn.__name__,
+        "_function": staticmethod(fn),
+        "_signature": inspect.signature(fn),
+    }
+    node_type = type(fn.__name__, (base,), namespace)
+    node_type.__wrapped__ = fn  # type: ignore[attr-defined]
+    return node_type
+
+
+@overload
+def action(fn: Callable[..., Awaitable[Result]]) -> type[FunctionAction]: ...
+@overload
+def action(fn: Callable[..., Result]) -> type[FunctionSyncAction]: ...
+def action(fn: Callable[..., Any]) -> type[FunctionAction | FunctionSyncAction]:
+    """Make a node type from a function: ``async def`` gives an :class:`Action`.
+
+    A plain function gives a :class:`SyncAction`.  The function's parameters are given
+    as keyword arguments when the node is created; the node's ID is the function name::
+
+        @aiobt.action
+        async def say(message: str) -> None:
+            await speaker.say(message)
+
+        tree = aiobt.Tree(aiobt.Sequence(say(message="hello"), say(message="bye")))
+    """
+    if inspect.iscoroutinefunction(fn):
+        return _node_type(FunctionAction, fn)
+    return _node_type(FunctionSyncAction, fn)
+
+
+def condition(
+    fn: Callable[..., bool | Status | Awaitable[bool | Status]],
+) -> type[FunctionCondition]:
+    """Make a :class:`Condition` node type from a function (sync or ``async def``).
+
+    The function returns a bool (or SUCCESS/FAILURE); its parameters are given as
+    keyword arguments when the node is created::
+
+        @aiobt.condition
+        def battery_above(level: float) -> bool:
+            return battery.level > level
+    """
+    return _node_type(FunctionCondition, fn)

@@ -1,0 +1,313 @@
+"""The node base classes: Node, ControlNode, DecoratorNode and LeafNode.
+
+Every node's tick is a coroutine.  A parent ticks a child with ``await
+child.execute_tick()``, BT.CPP's ``executeTick()``: it runs the node's ``tick()`` and
+stores the result as the node's status, except SKIPPED, which is only returned.
+
+Reset and halt follow BT.CPP v4 exactly:
+
+* A node never resets itself after completing; its parent does (the tree resets the root).
+* Parents halt only RUNNING children; IDLE and completed ones are just reset to IDLE.
+* Halting recurses depth first: a node's own ``halt()`` runs first, then its RUNNING
+  children are halted in child order, then every child is reset, then the node goes IDLE.
+
+Built-in nodes store their own status inside ``tick()`` (they set RUNNING before ticking
+their children, as BT.CPP's do) and declare ``_tick_stores_status = True``: their
+``execute_tick`` *is* their ``tick``, which saves one coroutine per node per tick.  A
+subclass that overrides ``tick()`` without that flag gets the generic ``execute_tick``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator
+from typing import TYPE_CHECKING, Any, ClassVar, TypeAlias
+
+from ._exceptions import AiobtError, NodeError, NodeStatusError, TreeDefinitionError, TreeUsageError
+from ._status import FAILURE, IDLE, RUNNING, SKIPPED, SUCCESS, Status
+
+if TYPE_CHECKING:
+    from ._tree import Tree
+
+__all__ = ["ControlNode", "DecoratorNode", "LeafNode", "Node", "Observer"]
+
+Observer: TypeAlias = "Callable[[Node, Status, Status], None]"
+"""A status observer: called as ``observer(node, previous, new)`` on every change of a
+node's stored status, in the order the changes happen."""
+
+_NO_OBSERVERS: list[Observer] = []  # shared by nodes outside a tree; never appended to
+
+
+class Node:
+    """The base of every node.
+
+    Subclass one of :class:`~aiobt.Action`, :class:`~aiobt.StatefulAction`,
+    :class:`~aiobt.SyncAction`, :class:`~aiobt.Condition`, :class:`ControlNode` or
+    :class:`DecoratorNode` rather than this class.
+
+    Args:
+        name: the instance name shown in paths and logs; defaults to the node's ID.
+    """
+
+    __slots__ = ("_observers", "_parent", "_path", "_status", "_tree", "name")
+
+    node_id: ClassVar[str] = "Node"
+    """The registration ID of the node type; defaults to the class name."""
+
+    _tick_stores_status: ClassVar[bool] = False
+
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        if "node_id" not in cls.__dict__:
+            cls.node_id = cls.__name__
+        if "tick" in cls.__dict__ and "execute_tick" not in cls.__dict__:
+            if cls.__dict__.get("_tick_stores_status", False):
+                cls.execute_tick = cls.__dict__["tick"]  # type: ignore[method-assign]
+            else:
+                cls.execute_tick = cls._generic_execute_tick  # type: ignore[method-assign]
+
+    def __init__(self, *, name: str | None = None) -> None:
+        if name is not None and not isinstance(name, str):
+            raise TreeDefinitionError(f"a node name must be a str, not {type(name).__name__}")
+        self.name: str = self.node_id if name is None else name
+        self._status: Status = IDLE
+        self._tree: Tree | None = None
+        self._parent: Node | None = None
+        self._path: str | None = None
+        self._observers: list[Observer] = _NO_OBSERVERS
+
+    # -- what every node exposes -------------------------------------------------------
+
+    @property
+    def status(self) -> Status:
+        """The node's stored status: IDLE, RUNNING, SUCCESS or FAILURE."""
+        return self._status
+
+    @property
+    def path(self) -> str:
+        """The node's path in its tree: the names from the root down, joined by ``/``."""
+        return self.name if self._path is None else self._path
+
+    @property
+    def parent(self) -> Node | None:
+        """The parent node, or None for a root."""
+        return self._parent
+
+    @property
+    def tree(self) -> Tree:
+        """The :class:`~aiobt.Tree` this node belongs to.
+
+        Raises:
+            TreeUsageError: the node is not part of a tree.
+        """
+        tree = self._tree
+        if tree is None:
+            raise TreeUsageError(
+                f"node {self.path!r} ({self.node_id}) is not part of a tree; "
+                "wrap its root in aiobt.Tree(root) before ticking it"
+            )
+        return tree
+
+    @property
+    def children(self) -> tuple[Node, ...]:
+        """The node's children, in order (empty for a leaf)."""
+        return ()
+
+    def iter_nodes(self) -> Iterator[Node]:
+        """Yield this node and all its descendants, in pre-order."""
+        yield self
+        for child in self.children:
+            yield from child.iter_nodes()
+
+    def wake(self) -> None:
+        """Emit the tree's wake-up signal (BT.CPP's ``emitWakeUpSignal``)."""
+        self.tree.wake()
+
+    def __repr__(self) -> str:
+        return f"<{type(self).__name__} {self.path!r} {self._status.name}>"
+
+    # -- ticking ------------------------------------------------------------------------
+
+    async def tick(self) -> Status:
+        """Do one step of the node's work and return its status.
+
+        Override this in custom control and decorator nodes; it must not return IDLE.
+        """
+        raise NotImplementedError(f"{type(self).__name__} must implement 'async def tick(self)'")
+
+    async def execute_tick(self) -> Status:
+        """Tick the node and store the result as its status (SKIPPED is only returned).
+
+        Parents call this, never ``tick()`` directly.
+        """
+        return await self._generic_execute_tick()
+
+    async def _generic_execute_tick(self) -> Status:
+        try:
+            status = await self.tick()
+        except AiobtError:
+            raise
+        except Exception as exc:
+            raise self._node_error(f"tick() raised {type(exc).__name__}: {exc}") from exc
+        if status is SKIPPED:
+            return status
+        if status is IDLE or status.__class__ is not Status:
+            raise self._node_error(
+                f"tick() returned {status!r}; it must return RUNNING, SUCCESS, FAILURE or SKIPPED",
+                NodeStatusError,
+            )
+        self._set_status(status)
+        return status
+
+    # -- status and halting -------------------------------------------------------------
+
+    def _set_status(self, status: Status) -> None:
+        previous = self._status
+        if previous is not status:
+            self._status = status
+            observers = self._observers
+            if observers:
+                for observer in observers:
+                    observer(self, previous, status)
+
+    def reset_status(self) -> None:
+        """Set the status to IDLE without halting (BT.CPP's ``resetStatus``)."""
+        if self._status is not IDLE:
+            self._set_status(IDLE)
+
+    async def halt(self) -> None:
+        """Stop the node and set it IDLE.
+
+        Override to clear a node's own state, then ``await super().halt()``.  Parents
+        only halt RUNNING children; :meth:`Tree.halt <aiobt.Tree.halt>` halts every node.
+        """
+        self.reset_status()
+
+    async def halt_node(self) -> None:
+        """Halt the node (BT.CPP's ``haltNode``): what parents and the tree call."""
+        await self.halt()
+
+    # -- helpers ------------------------------------------------------------------------
+
+    def _node_error(self, message: str, cls: type[NodeError] = NodeError) -> NodeError:
+        return cls(
+            f"node {self.path!r} ({self.node_id}): {message}",
+            node_path=self.path,
+            node_id=self.node_id,
+        )
+
+    def _adopt(self, child: object) -> Node:
+        if not isinstance(child, Node):
+            raise TreeDefinitionError(
+                f"node {self.path!r} ({self.node_id}): a child must be a node instance, "
+                f"got {child!r}; did you pass a node class instead of an instance?"
+            )
+        if child._parent is not None or child._tree is not None:
+            owner = child._parent.path if child._parent is not None else "a tree"
+            raise TreeDefinitionError(
+                f"node {child.path!r} ({child.node_id}) is already used in {owner!r}; "
+                "create a new node instance for every place in a tree"
+            )
+        child._parent = self
+        return child
+
+
+class LeafNode(Node):
+    """A node without children: actions and conditions."""
+
+    __slots__ = ()
+
+
+class ControlNode(Node):
+    """A node with one or more children (BT.CPP's ``ControlNode``).
+
+    Args:
+        *children: the child nodes, in order.
+        name: the instance name; defaults to the node's ID.
+    """
+
+    __slots__ = ("_children",)
+
+    def __init__(self, *children: Node, name: str | None = None) -> None:
+        super().__init__(name=name)
+        self._children: tuple[Node, ...] = tuple(self._adopt(child) for child in children)
+
+    @property
+    def children(self) -> tuple[Node, ...]:
+        """The child nodes, in order."""
+        return self._children
+
+    async def halt(self) -> None:
+        """Halt the RUNNING children, reset all of them, and go IDLE."""
+        await self.reset_children()
+        self.reset_status()
+
+    async def reset_children(self) -> None:
+        """Halt every RUNNING child and set every child IDLE (BT.CPP's ``resetChildren``)."""
+        for child in self._children:
+            status = child._status
+            if status is IDLE:
+                continue
+            if status is RUNNING:
+                await child.halt_node()
+            child.reset_status()
+
+    def _idle_child(self, child: Node) -> NodeStatusError:
+        return child._node_error(  # type: ignore[return-value]
+            f"returned IDLE to its parent {self.path!r}; a tick must return RUNNING, "
+            "SUCCESS, FAILURE or SKIPPED",
+            NodeStatusError,
+        )
+
+    async def halt_child(self, index: int) -> None:
+        """Halt child *index* if it is RUNNING, then set it IDLE (BT.CPP's ``haltChild``)."""
+        child = self._children[index]
+        if child._status is RUNNING:
+            await child.halt_node()
+        child.reset_status()
+
+
+class DecoratorNode(Node):
+    """A node with exactly one child (BT.CPP's ``DecoratorNode``).
+
+    After every tick, a child left in SUCCESS or FAILURE is reset to IDLE.
+
+    Args:
+        child: the decorated node.
+        name: the instance name; defaults to the node's ID.
+    """
+
+    __slots__ = ("_child",)
+
+    def __init__(self, child: Node, *, name: str | None = None) -> None:
+        super().__init__(name=name)
+        self._child: Node = self._adopt(child)
+
+    @property
+    def child(self) -> Node:
+        """The decorated node."""
+        return self._child
+
+    @property
+    def children(self) -> tuple[Node, ...]:
+        """A one-element tuple of the decorated node."""
+        return (self._child,)
+
+    async def _generic_execute_tick(self) -> Status:
+        status = await Node._generic_execute_tick(self)
+        child = self._child
+        child_status = child._status
+        if child_status is SUCCESS or child_status is FAILURE:
+            child.reset_status()
+        return status
+
+    async def halt(self) -> None:
+        """Halt the child if it is RUNNING, reset it, and go IDLE."""
+        await self.reset_child()
+        self.reset_status()
+
+    async def reset_child(self) -> None:
+        """Halt the child if it is RUNNING, then set it IDLE (BT.CPP's ``resetChild``)."""
+        child = self._child
+        if child._status is RUNNING:
+            await child.halt_node()
+        child.reset_status()

@@ -1,0 +1,345 @@
+"""The :class:`Tree`: owns the task group, ticks the root, and sleeps on the wake-up signal.
+
+Ticking follows BT.CPP's ``Tree::tickRoot`` (``tickExactlyOnce``, ``tickOnce``,
+``tickWhileRunning``) with one deliberate difference: where BT.CPP re-ticks the root at
+once after a node yielded (returned RUNNING and emitted the wake-up signal), aiobt
+first passes through the event loop, so that other ready tasks (the one that updates
+what a condition reads, say) run before the next child starts.
+
+The wake-up signal is one latched flag per tree (BT.CPP's ``WakeUpSignal``): several
+emits before a wait collapse into one, and an emit nobody waited for stays pending, so
+the next :meth:`Tree.tick_once` that returns RUNNING ticks once more at once.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Awaitable, Callable, Coroutine
+from contextvars import ContextVar
+from types import TracebackType
+from typing import Any, Self
+
+import anyio
+from anyio.abc import TaskGroup
+
+from ._backend import current_backend, pass_through_loop, thread_waker
+from ._exceptions import TreeDefinitionError, TreeUsageError
+from ._node import Node, Observer
+from ._status import FAILURE, IDLE, RUNNING, SUCCESS, Status
+
+__all__ = ["Tree"]
+
+# The tree whose tick_*() call the current task is inside (inherited by the tasks of its
+# Actions): halting a tree from inside its own tick would wait for itself forever.
+_TICKING: ContextVar[Tree | None] = ContextVar("aiobt_ticking_tree", default=None)
+
+
+class Tree:
+    """A behavior tree: a root node, the task group its actions run in, and a wake-up signal.
+
+    Use it as an async context manager; leaving the block halts every node and waits for
+    every task the tree started, so no task outlives it::
+
+        async with aiobt.Tree(root) as tree:
+            status = await tree.tick_while_running()
+
+    The tree must be entered and exited in the same task.
+
+    Args:
+        root: the root node; the tree adopts it and all its descendants.
+        name: a name for logs and errors; defaults to the root's name.
+    """
+
+    def __init__(self, root: Node, *, name: str | None = None) -> None:
+        if not isinstance(root, Node):
+            raise TreeDefinitionError(f"the root of a Tree must be a node instance, got {root!r}")
+        if root._parent is not None or root._tree is not None:
+            raise TreeDefinitionError(
+                f"node {root.path!r} ({root.node_id}) already belongs to another tree or "
+                "parent; create new node instances for every tree"
+            )
+        self.name: str = root.name if name is None else name
+        self._root = root
+        self._observers: list[Observer] = []
+        self._nodes: tuple[Node, ...] = tuple(root.iter_nodes())
+        for node in self._nodes:
+            if node._tree is not None:
+                raise TreeDefinitionError(
+                    f"node {node.path!r} ({node.node_id}) appears twice in the tree; "
+                    "create a new node instance for every place in a tree"
+                )
+            node._tree = self
+            node._observers = self._observers
+            parent = node._parent
+            node._path = node.name if parent is None else f"{parent.path}/{node.name}"
+
+        self._task_group: TaskGroup | None = None
+        self._pass_through: Callable[[], Awaitable[None]] | None = None
+        self._call_soon_threadsafe: Callable[[Callable[[], object]], Any] | None = None
+        self._wake_pending = False
+        self._wake_event: anyio.Event | None = None
+        self._driving = False
+        self._in_root_tick = False
+        self._root_tick_done: anyio.Event | None = None
+        self._halts = 0
+        self._root_ticks = 0
+
+    # -- structure ----------------------------------------------------------------------
+
+    @property
+    def root(self) -> Node:
+        """The root node."""
+        return self._root
+
+    @property
+    def nodes(self) -> tuple[Node, ...]:
+        """Every node of the tree, in pre-order (the root first)."""
+        return self._nodes
+
+    @property
+    def root_ticks(self) -> int:
+        """How many times the root has been ticked since the tree was created."""
+        return self._root_ticks
+
+    @property
+    def running(self) -> bool:
+        """True between entering and leaving ``async with tree``."""
+        return self._task_group is not None
+
+    def __repr__(self) -> str:
+        return f"<Tree {self.name!r} {self._root.status.name}>"
+
+    # -- observers ----------------------------------------------------------------------
+
+    def add_observer(self, observer: Observer) -> None:
+        """Call ``observer(node, previous, new)`` on every change of a node's status.
+
+        Observers run synchronously, in the order the changes happen, inside the tick
+        that causes them: keep them quick, and do not block.  An exception from an
+        observer propagates out of the tick.
+        """
+        if not callable(observer):
+            raise TypeError(f"an observer must be callable, got {observer!r}")
+        self._observers.append(observer)
+
+    def remove_observer(self, observer: Observer) -> None:
+        """Stop calling *observer*.
+
+        Raises:
+            ValueError: *observer* was not added.
+        """
+        self._observers.remove(observer)
+
+    # -- lifetime -----------------------------------------------------------------------
+
+    async def __aenter__(self) -> Self:
+        if self._task_group is not None:
+            raise TreeUsageError(f"tree {self.name!r} is already entered; enter it only once")
+        backend = current_backend()
+        task_group = anyio.create_task_group()
+        await task_group.__aenter__()
+        self._task_group = task_group
+        self._pass_through = pass_through_loop(backend)
+        self._call_soon_threadsafe = thread_waker(backend)
+        return self
+
+    async def __aexit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        traceback: TracebackType | None,
+    ) -> None:
+        task_group = self._task_group
+        if task_group is None:  # pragma: no cover - only if __aexit__ is called by hand
+            return
+        halted = False
+        try:
+            with anyio.CancelScope(shield=True):
+                await self.halt()
+            halted = True
+        finally:
+            if not halted:
+                task_group.cancel_scope.cancel()  # a cleanup failed: make sure no task stays
+            self._task_group = None
+            self._call_soon_threadsafe = None
+            # The exception in flight (if any) propagates by itself; handing it to the
+            # task group would only wrap it in an ExceptionGroup.
+            await task_group.__aexit__(None, None, None)
+
+    def _spawn(self, function: Callable[[], Coroutine[Any, Any, None]], name: str) -> None:
+        task_group = self._task_group
+        if task_group is None:
+            raise TreeUsageError(
+                f"node {name!r} cannot start: tree {self.name!r} is not running; "
+                "tick it inside 'async with tree:'"
+            )
+        task_group.start_soon(function, name=name)
+
+    # -- the wake-up signal -------------------------------------------------------------
+
+    def wake(self) -> None:
+        """Emit the wake-up signal: a sleeping ``tick_while_running`` ticks again now.
+
+        Call it from the event loop's thread (from any task or callback); from another
+        thread use :meth:`wake_from_thread`.
+        """
+        self._wake_pending = True
+        event = self._wake_event
+        if event is not None:
+            event.set()
+
+    def wake_from_thread(self) -> None:
+        """Emit the wake-up signal from any thread; does not block.
+
+        Raises:
+            TreeUsageError: the tree is not running, or its event loop has stopped.
+        """
+        call_soon = self._call_soon_threadsafe
+        if call_soon is None:
+            raise TreeUsageError(f"tree {self.name!r} is not running; nothing to wake")
+        try:
+            call_soon(self.wake)
+        except RuntimeError as exc:  # asyncio: loop closed; trio: RunFinishedError
+            raise TreeUsageError(
+                f"cannot wake tree {self.name!r}: its event loop is no longer running"
+            ) from exc
+
+    async def _sleep(self, max_sleep: float | None) -> None:
+        if self._wake_pending:
+            self._wake_pending = False
+            return
+        event = self._wake_event = anyio.Event()
+        try:
+            if max_sleep is None:
+                await event.wait()
+            else:
+                with anyio.move_on_after(max_sleep):
+                    await event.wait()
+        finally:
+            self._wake_event = None
+        self._wake_pending = False
+
+    # -- ticking ------------------------------------------------------------------------
+
+    async def tick_exactly_once(self) -> Status:
+        """Tick the root once and return its status; a pending wake-up stays pending."""
+        token = self._begin()
+        try:
+            return await self._root_tick()
+        finally:
+            self._end(token)
+
+    async def tick_once(self) -> Status:
+        """Tick the root; while it returns RUNNING and the wake-up signal was emitted, tick again.
+
+        Before each extra tick the tree passes through the event loop, so other ready
+        tasks run first.  Returns IDLE if another task halted the tree meanwhile.
+        """
+        token = self._begin()
+        try:
+            return await self._tick_once(self._halts)
+        finally:
+            self._end(token)
+
+    async def tick_while_running(self, max_sleep: float | None = None) -> Status:
+        """Tick until the root returns SUCCESS, FAILURE or SKIPPED, and return that.
+
+        Between ticks the tree sleeps until the wake-up signal is emitted (an action
+        finished, a node yielded, a timer fired, :meth:`wake` was called): it does not
+        poll.  *max_sleep* (seconds) bounds each sleep, for trees with conditions that
+        watch the outside world without waking the tree.  Returns IDLE if another task
+        halted the tree meanwhile.
+        """
+        if max_sleep is not None and (not math.isfinite(max_sleep) or max_sleep < 0):
+            raise ValueError(f"max_sleep must be None or a finite number >= 0, got {max_sleep!r}")
+        token = self._begin()
+        halts = self._halts
+        try:
+            while True:
+                status = await self._tick_once(halts)
+                if status is not RUNNING:
+                    return status
+                await self._sleep(max_sleep)
+                if self._halts != halts:
+                    return IDLE
+        finally:
+            self._end(token)
+
+    async def _tick_once(self, halts: int) -> Status:
+        status = await self._root_tick()
+        while status is RUNNING and self._wake_pending:
+            assert self._pass_through is not None
+            await self._pass_through()
+            if self._halts != halts:
+                return IDLE
+            self._wake_pending = False
+            status = await self._root_tick()
+        return status
+
+    async def _root_tick(self) -> Status:
+        root = self._root
+        self._root_ticks += 1
+        self._in_root_tick = True
+        try:
+            status = await root.execute_tick()
+        finally:
+            self._in_root_tick = False
+            done = self._root_tick_done
+            if done is not None:
+                self._root_tick_done = None
+                done.set()
+        if status is SUCCESS or status is FAILURE:
+            root.reset_status()
+        return status
+
+    def _begin(self) -> object:
+        if self._task_group is None:
+            raise TreeUsageError(
+                f"tree {self.name!r} is not running; tick it inside 'async with tree:'"
+            )
+        if self._driving:
+            raise TreeUsageError(
+                f"tree {self.name!r} is already being ticked by another call; "
+                "tick a tree from one task at a time"
+            )
+        self._driving = True
+        return _TICKING.set(self)
+
+    def _end(self, token: Any) -> None:
+        self._driving = False
+        _TICKING.reset(token)
+
+    # -- halting ------------------------------------------------------------------------
+
+    async def halt(self) -> None:
+        """Halt every node, as BT.CPP's ``haltTree``: cancel running actions and wait for them.
+
+        The root is halted (which halts its RUNNING descendants depth first), then every
+        node's halt runs once more, then the root is reset.  If another task is in the
+        middle of a root tick, this waits until that tick has finished.  A
+        ``tick_while_running`` or ``tick_once`` in progress in another task returns IDLE.
+
+        Raises:
+            TreeUsageError: called from inside one of this tree's own ticks or actions.
+            NodeError: a node's cleanup raised.
+        """
+        if _TICKING.get() is self:
+            raise TreeUsageError(
+                f"tree {self.name!r} cannot be halted from inside its own tick or one of its "
+                "actions (it would wait for itself); return FAILURE instead, or halt it "
+                "from the task that ticks it"
+            )
+        while self._in_root_tick:
+            done = self._root_tick_done
+            if done is None:
+                done = self._root_tick_done = anyio.Event()
+            await done.wait()
+        self._halts += 1
+        root = self._root
+        await root.halt_node()
+        for node in self._nodes:
+            await node.halt_node()
+        root.reset_status()
+        event = self._wake_event
+        if event is not None:
+            event.set()
