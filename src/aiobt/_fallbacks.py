@@ -59,7 +59,11 @@ class Fallback(ControlNode):
         while index < count:
             child = children[index]
             previous = child._status
-            status = await child.execute_tick()
+            try:
+                status = await child.execute_tick()
+            except BaseException:
+                self._index = index  # keep the place, as BT.CPP does when a child throws
+                raise
             if status is FAILURE:
                 index += 1
                 if self._asynchronous and previous is IDLE and index < count:

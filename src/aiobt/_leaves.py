@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import inspect
 from collections.abc import Awaitable, Callable
-from typing import Any, ClassVar, TypeVar, overload
+from typing import Any, ClassVar, NoReturn, TypeVar, overload
 
 import anyio
 
@@ -55,24 +55,21 @@ def _invalid(node: LeafNode, method: str, value: object, expected: str) -> NodeS
     )
 
 
+def _raise_wrapped(node: LeafNode, method: str, exc: Exception) -> NoReturn:
+    """Raise *exc* as a NodeError naming *node* (a NodeError passes through as it is)."""
+    if isinstance(exc, NodeError):
+        raise exc
+    raise node._node_error(f"{method} raised {type(exc).__name__}: {exc}") from exc
+
+
 async def _call_user(node: LeafNode, method: str, value: object) -> object:
     """Await *value* if it is awaitable (user code may be sync or async)."""
     if inspect.isawaitable(value):
         try:
             return await value
-        except NodeError:
-            raise
         except Exception as exc:
-            raise node._node_error(f"{method} raised {type(exc).__name__}: {exc}") from exc
+            _raise_wrapped(node, method, exc)
     return value
-
-
-def _wrap_error(node: LeafNode, method: str, exc: Exception) -> NodeError:
-    if isinstance(exc, NodeError):
-        return exc
-    error = node._node_error(f"{method} raised {type(exc).__name__}: {exc}")
-    error.__cause__ = exc
-    return error
 
 
 class Condition(LeafNode):
@@ -100,7 +97,7 @@ class Condition(LeafNode):
         try:
             result: object = self.check()
         except Exception as exc:
-            raise _wrap_error(self, "check()", exc) from exc
+            _raise_wrapped(self, "check()", exc)
         if result is True or result is SUCCESS:
             status = SUCCESS
         elif result is False or result is FAILURE:
@@ -140,7 +137,7 @@ class SyncAction(LeafNode):
         try:
             result: object = self.run()
         except Exception as exc:
-            raise _wrap_error(self, "run()", exc) from exc
+            _raise_wrapped(self, "run()", exc)
         if result is None or result is True or result is SUCCESS:
             status = SUCCESS
         elif result is False or result is FAILURE:
@@ -215,7 +212,7 @@ class StatefulAction(LeafNode):
         try:
             result = call()
         except Exception as exc:
-            raise _wrap_error(self, method, exc) from exc
+            _raise_wrapped(self, method, exc)
         if result.__class__ is not Status and result.__class__ is not bool:
             result = await _call_user(self, method, result)
         if result is True:
@@ -235,7 +232,7 @@ class StatefulAction(LeafNode):
             try:
                 await _call_user(self, "on_halted()", self.on_halted())
             except Exception as exc:
-                raise _wrap_error(self, "on_halted()", exc) from exc
+                _raise_wrapped(self, "on_halted()", exc)
         self.reset_status()
 
 
@@ -277,24 +274,29 @@ class Action(LeafNode):
         if status is RUNNING:
             outcome = self._outcome
             if outcome is _PENDING:
-                return RUNNING
-            self._outcome = _PENDING
-            if outcome.__class__ is Status:
-                assert isinstance(outcome, Status)
-                self._set_status(outcome)
-                return outcome
-            self.reset_status()
-            assert isinstance(outcome, Exception)
-            raise _wrap_error(self, "run()", outcome) from outcome
-        if status is IDLE:
-            self.tree._spawn(self._run_task, self.path)
-            self._outcome = _PENDING
-            self._halting = False
-            self._done = None
-            self._task_alive = True
-            self._set_status(RUNNING)
-            return RUNNING
-        return status
+                if self._task_alive:
+                    return RUNNING
+                # The task ended without a result: a halt was cancelled while it waited
+                # for the cleanup, or the task group was cancelled. Start afresh.
+                self.reset_status()
+            else:
+                self._outcome = _PENDING
+                if outcome.__class__ is Status:
+                    assert isinstance(outcome, Status)
+                    self._set_status(outcome)
+                    return outcome
+                self.reset_status()
+                assert isinstance(outcome, Exception)
+                _raise_wrapped(self, "run()", outcome)
+        elif status is not IDLE:
+            return status
+        self.tree._spawn(self._run_task, self.path)
+        self._outcome = _PENDING
+        self._halting = False
+        self._done = None
+        self._task_alive = True
+        self._set_status(RUNNING)
+        return RUNNING
 
     async def _run_task(self) -> None:
         outcome: Status | Exception = _PENDING
@@ -320,6 +322,8 @@ class Action(LeafNode):
                     self._outcome = outcome  # an error in the cleanup: halt() raises it
                 if self._done is not None:
                     self._done.set()
+                elif self._tree is not None:
+                    self._tree.wake()  # the halt gave up waiting: let a tick finish it
             elif outcome is not _PENDING:
                 self._outcome = outcome
                 tree = self._tree
@@ -332,9 +336,15 @@ class Action(LeafNode):
             self._halting = True
             if self._scope is not None:
                 self._scope.cancel()
-            if self._done is None:
-                self._done = anyio.Event()
-            await self._done.wait()
+            done = self._done
+            if done is None:
+                done = self._done = anyio.Event()
+            try:
+                await done.wait()
+            except BaseException:
+                if self._task_alive:
+                    self._done = None  # nobody waits any more: the task wakes the tree
+                raise
         outcome = self._outcome
         self._outcome = _PENDING
         self.reset_status()
@@ -357,15 +367,17 @@ class _FunctionNode(LeafNode):
     _function: ClassVar[Callable[..., Any]]
     _signature: ClassVar[inspect.Signature]
 
-    def __init__(self, *, name: str | None = None, **params: Any) -> None:
+    def __init__(self, *args: Any, name: str | None = None, **params: Any) -> None:
         super().__init__(name=name)
         try:
-            self._signature.bind(**params)
+            self._arguments = self._signature.bind(*args, **params)
         except TypeError as exc:
             raise TreeDefinitionError(
                 f"node type {self.node_id!r} takes the parameters {self._signature}: {exc}"
             ) from None
-        self._params = params
+
+    def _call(self) -> Any:
+        return self._function(*self._arguments.args, **self._arguments.kwargs)
 
 
 class FunctionAction(_FunctionNode, Action):
@@ -373,7 +385,7 @@ class FunctionAction(_FunctionNode, Action):
 
     async def run(self) -> Result:
         """Await the function with the node's parameters."""
-        result: Result = await self._function(**self._params)
+        result: Result = await self._call()
         return result
 
 
@@ -382,7 +394,7 @@ class FunctionSyncAction(_FunctionNode, SyncAction):
 
     def run(self) -> Result | Awaitable[Result]:
         """Call the function with the node's parameters."""
-        result: Result = self._function(**self._params)
+        result: Result = self._call()
         return result
 
 
@@ -391,7 +403,7 @@ class FunctionCondition(_FunctionNode, Condition):
 
     def check(self) -> bool | Status | Awaitable[bool | Status]:
         """Call the function with the node's parameters."""
-        result: bool | Status | Awaitable[bool | Status] = self._function(**self._params)
+        result: bool | Status | Awaitable[bool | Status] = self._call()
         return result
 
 

@@ -297,6 +297,11 @@ class Tree:
             raise TreeUsageError(
                 f"tree {self.name!r} is not running; tick it inside 'async with tree:'"
             )
+        if _TICKING.get() is self:
+            raise TreeUsageError(
+                f"tree {self.name!r} cannot be ticked from inside its own tick or one of its "
+                "actions; tick it from the task that drives it"
+            )
         if self._driving:
             raise TreeUsageError(
                 f"tree {self.name!r} is already being ticked by another call; "
@@ -336,10 +341,12 @@ class Tree:
             await done.wait()
         self._halts += 1
         root = self._root
-        await root.halt_node()
-        for node in self._nodes:
-            await node.halt_node()
-        root.reset_status()
-        event = self._wake_event
-        if event is not None:
-            event.set()
+        try:
+            await root.halt_node()
+            for node in self._nodes:
+                await node.halt_node()
+            root.reset_status()
+        finally:
+            event = self._wake_event  # a tick_while_running in another task returns IDLE
+            if event is not None:
+                event.set()

@@ -1,0 +1,723 @@
+"""Leaf nodes: Condition, SyncAction, StatefulAction, Action and the function forms.
+
+Every leaf is ticked inside a real :class:`aiobt.Tree`; transitions are recorded with a
+tree observer, so what is checked is what a logger would see.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import anyio
+import pytest
+
+import aiobt
+from aiobt import Status
+
+pytestmark = pytest.mark.anyio
+
+IDLE, RUNNING, SUCCESS, FAILURE = Status.IDLE, Status.RUNNING, Status.SUCCESS, Status.FAILURE
+
+Transition = tuple[str, Status, Status]
+
+
+def record(tree: aiobt.Tree) -> list[Transition]:
+    """Attach an observer to *tree*; return the list it appends (name, prev, new) to."""
+    log: list[Transition] = []
+    tree.add_observer(lambda node, prev, new: log.append((node.name, prev, new)))
+    return log
+
+
+async def tick_alone(leaf: aiobt.Node) -> Status:
+    """Tick *leaf* once as the root of its own tree."""
+    async with aiobt.Tree(leaf) as tree:
+        return await tree.tick_exactly_once()
+
+
+class Check(aiobt.Condition):
+    """A condition whose check() returns (or raises) whatever it was given."""
+
+    def __init__(self, result: Any = True, *, name: str | None = None) -> None:
+        super().__init__(name=name)
+        self.result = result
+        self.calls = 0
+
+    def check(self) -> Any:
+        self.calls += 1
+        if isinstance(self.result, BaseException):
+            raise self.result
+        return self.result
+
+
+class AsyncCheck(Check):
+    """The same, with ``async def check``."""
+
+    async def check(self) -> Any:
+        await anyio.lowlevel.checkpoint()
+        return super().check()
+
+
+class Do(aiobt.SyncAction):
+    """A sync action whose run() returns (or raises) whatever it was given."""
+
+    def __init__(self, result: Any = None, *, name: str | None = None) -> None:
+        super().__init__(name=name)
+        self.result = result
+        self.calls = 0
+
+    def run(self) -> Any:
+        self.calls += 1
+        if isinstance(self.result, BaseException):
+            raise self.result
+        return self.result
+
+
+class AsyncDo(Do):
+    """The same, with ``async def run``."""
+
+    async def run(self) -> Any:
+        await anyio.lowlevel.checkpoint()
+        return super().run()
+
+
+class Steps(aiobt.StatefulAction):
+    """A stateful action: RUNNING for *running_ticks* on_running calls, then *result*."""
+
+    def __init__(
+        self, result: Any = SUCCESS, *, running_ticks: int = 1, start: Any = RUNNING
+    ) -> None:
+        super().__init__()
+        self.result = result
+        self.start = start
+        self.running_ticks = running_ticks
+        self.calls: list[str] = []
+
+    def on_start(self) -> Any:
+        self.calls.append("start")
+        if isinstance(self.start, BaseException):
+            raise self.start
+        return self.start
+
+    def on_running(self) -> Any:
+        self.calls.append("running")
+        if self.calls.count("running") < self.running_ticks + 1:
+            return RUNNING
+        if isinstance(self.result, BaseException):
+            raise self.result
+        return self.result
+
+    def on_halted(self) -> None:
+        self.calls.append("halted")
+
+
+class AsyncSteps(Steps):
+    """The same with async callbacks."""
+
+    async def on_start(self) -> Any:
+        await anyio.lowlevel.checkpoint()
+        return super().on_start()
+
+    async def on_running(self) -> Any:
+        await anyio.lowlevel.checkpoint()
+        return super().on_running()
+
+    async def on_halted(self) -> None:  # type: ignore[override]
+        await anyio.lowlevel.checkpoint()
+        super().on_halted()
+
+
+class Gated(aiobt.Action):
+    """An Action that waits for ``gate`` and then returns (or raises) *result*."""
+
+    def __init__(self, result: Any = None, *, name: str | None = None) -> None:
+        super().__init__(name=name)
+        self.result = result
+        self.gate = anyio.Event()
+        self.runs = 0
+
+    async def run(self) -> Any:
+        self.runs += 1
+        await self.gate.wait()
+        if isinstance(self.result, BaseException):
+            raise self.result
+        return self.result
+
+
+class TickTwice(aiobt.ControlNode):
+    """Ticks its only child twice without resetting it in between (then resets it)."""
+
+    async def tick(self) -> Status:
+        (child,) = self.children
+        await child.execute_tick()
+        status = await child.execute_tick()
+        await self.reset_children()
+        return status
+
+
+class TestCondition:
+    """Condition: check() every tick, sync or async; bools and SUCCESS/FAILURE."""
+
+    @pytest.mark.parametrize("factory", [Check, AsyncCheck])
+    @pytest.mark.parametrize(
+        ("result", "expected"),
+        [(True, SUCCESS), (False, FAILURE), (SUCCESS, SUCCESS), (FAILURE, FAILURE)],
+    )
+    async def test_results(self, factory: type[Check], result: object, expected: Status) -> None:
+        """A bool or SUCCESS/FAILURE from check() is the tick's status."""
+        node = factory(result, name="Check")
+        tree = aiobt.Tree(node)
+        log = record(tree)
+        async with tree:
+            assert await tree.tick_exactly_once() is expected
+        # The condition never shows RUNNING; the tree resets the root afterwards.
+        assert log == [("Check", IDLE, expected), ("Check", expected, IDLE)]
+        assert node.calls == 1
+
+    async def test_checked_on_every_tick(self) -> None:
+        """check() is called on every tick, also when the result did not change."""
+        node = Check(True)
+        async with aiobt.Tree(node) as tree:
+            for _ in range(3):
+                assert await tree.tick_exactly_once() is SUCCESS
+        assert node.calls == 3
+
+    @pytest.mark.parametrize("factory", [Check, AsyncCheck])
+    @pytest.mark.parametrize("result", [42, 1, "yes", RUNNING, IDLE, Status.SKIPPED])
+    async def test_invalid_result(self, factory: type[Check], result: object) -> None:
+        """Anything else than a bool or SUCCESS/FAILURE is a NodeStatusError naming it."""
+        node = factory(result, name="probe")
+        with pytest.raises(aiobt.NodeStatusError) as info:
+            await tick_alone(aiobt.Sequence(node, name="root"))
+        message = str(info.value)
+        assert "'root/probe'" in message
+        assert "check()" in message
+        assert repr(result) in message
+        assert "bool" in message
+        assert info.value.node_path == "root/probe"
+        assert info.value.node_id == type(node).node_id
+
+    @pytest.mark.parametrize("factory", [Check, AsyncCheck])
+    async def test_none_hints_at_missing_return(self, factory: type[Check]) -> None:
+        """Returning None suggests a forgotten return statement."""
+        with pytest.raises(aiobt.NodeStatusError, match="forget a return"):
+            await tick_alone(factory(None))
+
+    @pytest.mark.parametrize("factory", [Check, AsyncCheck])
+    async def test_exception_is_wrapped(self, factory: type[Check]) -> None:
+        """An exception from check() is a NodeError with the path and the original as cause."""
+        original = ValueError("sensor unplugged")
+        node = factory(original, name="battery")
+        with pytest.raises(aiobt.NodeError) as info:
+            await tick_alone(aiobt.Sequence(node, name="root"))
+        error = info.value
+        assert type(error) is aiobt.NodeError
+        assert error.__cause__ is original
+        assert error.node_path == "root/battery"
+        assert "'root/battery'" in str(error)
+        assert "ValueError" in str(error)
+        assert "sensor unplugged" in str(error)
+
+    async def test_cancellation_is_not_wrapped(self) -> None:
+        """A cancelled async check() propagates the cancellation, not a NodeError."""
+
+        class Forever(aiobt.Condition):
+            async def check(self) -> bool:
+                await anyio.sleep_forever()
+                raise AssertionError("unreachable")
+
+        async with aiobt.Tree(Forever()) as tree:
+            with anyio.CancelScope() as scope:
+                async with anyio.create_task_group() as tg:
+                    tg.start_soon(tree.tick_exactly_once)
+                    await anyio.wait_all_tasks_blocked()
+                    scope.cancel()
+            assert scope.cancelled_caught
+            assert tree.root.status is IDLE
+
+
+class TestSyncAction:
+    """SyncAction: run() within the tick, IDLE -> RUNNING -> SUCCESS/FAILURE."""
+
+    @pytest.mark.parametrize("factory", [Do, AsyncDo])
+    async def test_transitions(self, factory: type[Do]) -> None:
+        """The node shows IDLE -> RUNNING before run() is called, then RUNNING -> SUCCESS."""
+        seen_during_run: list[Status] = []
+
+        class Probe(factory):  # type: ignore[valid-type,misc]
+            def run(self) -> Any:
+                seen_during_run.append(self.status)
+                return super().run()
+
+        node = Probe(True, name="act")
+        tree = aiobt.Tree(node)
+        log = record(tree)
+        async with tree:
+            assert await tree.tick_exactly_once() is SUCCESS
+        assert seen_during_run == [RUNNING]
+        assert log == [("act", IDLE, RUNNING), ("act", RUNNING, SUCCESS), ("act", SUCCESS, IDLE)]
+
+    @pytest.mark.parametrize("factory", [Do, AsyncDo])
+    @pytest.mark.parametrize(
+        ("result", "expected"),
+        [
+            (None, SUCCESS),
+            (True, SUCCESS),
+            (SUCCESS, SUCCESS),
+            (False, FAILURE),
+            (FAILURE, FAILURE),
+        ],
+    )
+    async def test_results(self, factory: type[Do], result: object, expected: Status) -> None:
+        """None means SUCCESS; bools and SUCCESS/FAILURE are taken as they are."""
+        node = factory(result)
+        assert await tick_alone(node) is expected
+        assert node.calls == 1
+
+    @pytest.mark.parametrize("factory", [Do, AsyncDo])
+    async def test_running_is_an_error(self, factory: type[Do]) -> None:
+        """Returning RUNNING raises NodeStatusError pointing at Action/StatefulAction."""
+        with pytest.raises(aiobt.NodeStatusError, match="never return RUNNING") as info:
+            await tick_alone(aiobt.Sequence(factory(RUNNING, name="act"), name="root"))
+        assert info.value.node_path == "root/act"
+        assert "Action" in str(info.value)
+
+    @pytest.mark.parametrize("factory", [Do, AsyncDo])
+    @pytest.mark.parametrize("result", ["done", 0, IDLE])
+    async def test_invalid_result(self, factory: type[Do], result: object) -> None:
+        """Any other value is a NodeStatusError that shows the value."""
+        with pytest.raises(aiobt.NodeStatusError) as info:
+            await tick_alone(factory(result))
+        assert repr(result) in str(info.value)
+        assert "run()" in str(info.value)
+
+    @pytest.mark.parametrize("factory", [Do, AsyncDo])
+    async def test_exception_is_wrapped(self, factory: type[Do]) -> None:
+        """An exception from run() is a NodeError with the original as __cause__."""
+        original = OSError("motor jammed")
+        with pytest.raises(aiobt.NodeError, match="OSError: motor jammed") as info:
+            await tick_alone(aiobt.Sequence(factory(original, name="act"), name="root"))
+        assert info.value.__cause__ is original
+        assert info.value.node_path == "root/act"
+
+    async def test_run_on_every_tick(self) -> None:
+        """run() is called again on each tick of a fresh run."""
+        node = Do(True)
+        async with aiobt.Tree(node) as tree:
+            for _ in range(3):
+                assert await tree.tick_exactly_once() is SUCCESS
+        assert node.calls == 3
+
+
+class TestStatefulAction:
+    """StatefulAction: on_start, on_running, on_halted (sync or async)."""
+
+    @pytest.mark.parametrize("factory", [Steps, AsyncSteps])
+    async def test_start_then_running(self, factory: type[Steps]) -> None:
+        """on_start on the first tick, on_running on later ticks, until it completes."""
+        node = factory(SUCCESS, running_ticks=2)
+        tree = aiobt.Tree(node)
+        log = record(tree)
+        async with tree:
+            assert await tree.tick_exactly_once() is RUNNING
+            assert node.calls == ["start"]
+            assert await tree.tick_exactly_once() is RUNNING
+            assert await tree.tick_exactly_once() is RUNNING
+            assert await tree.tick_exactly_once() is SUCCESS
+        assert node.calls == ["start", "running", "running", "running"]
+        name = node.name
+        assert log == [(name, IDLE, RUNNING), (name, RUNNING, SUCCESS), (name, SUCCESS, IDLE)]
+
+    @pytest.mark.parametrize("factory", [Steps, AsyncSteps])
+    @pytest.mark.parametrize(
+        ("start", "expected"),
+        [(SUCCESS, SUCCESS), (FAILURE, FAILURE), (True, SUCCESS), (False, FAILURE)],
+    )
+    async def test_start_may_complete(
+        self, factory: type[Steps], start: object, expected: Status
+    ) -> None:
+        """on_start may finish at once; on_running is then not called."""
+        node = factory(start=start)
+        assert await tick_alone(node) is expected
+        assert node.calls == ["start"]
+
+    @pytest.mark.parametrize("factory", [Steps, AsyncSteps])
+    @pytest.mark.parametrize(("result", "expected"), [(True, SUCCESS), (False, FAILURE)])
+    async def test_running_bool(self, factory: type[Steps], result: bool, expected: Status) -> None:
+        """A bool from on_running means SUCCESS/FAILURE."""
+        node = factory(result, running_ticks=0)
+        async with aiobt.Tree(node) as tree:
+            assert await tree.tick_exactly_once() is RUNNING
+            assert await tree.tick_exactly_once() is expected
+
+    @pytest.mark.parametrize("factory", [Steps, AsyncSteps])
+    @pytest.mark.parametrize("start", [IDLE, None, "go", Status.SKIPPED])
+    async def test_invalid_start(self, factory: type[Steps], start: object) -> None:
+        """on_start returning IDLE, None or a non-status is a NodeStatusError."""
+        with pytest.raises(aiobt.NodeStatusError, match=r"on_start\(\)") as info:
+            await tick_alone(factory(start=start))
+        assert repr(start) in str(info.value)
+
+    @pytest.mark.parametrize("factory", [Steps, AsyncSteps])
+    async def test_invalid_running(self, factory: type[Steps]) -> None:
+        """on_running returning IDLE is a NodeStatusError too."""
+        node = factory(IDLE, running_ticks=0)
+        async with aiobt.Tree(node) as tree:
+            assert await tree.tick_exactly_once() is RUNNING
+            with pytest.raises(aiobt.NodeStatusError, match=r"on_running\(\)"):
+                await tree.tick_exactly_once()
+
+    @pytest.mark.parametrize("factory", [Steps, AsyncSteps])
+    @pytest.mark.parametrize("where", ["start", "running"])
+    async def test_exception_is_wrapped(self, factory: type[Steps], where: str) -> None:
+        """An exception from on_start/on_running is a NodeError with the original as cause."""
+        original = KeyError("plan")
+        node = factory(start=original) if where == "start" else factory(original, running_ticks=0)
+        async with aiobt.Tree(aiobt.Sequence(node, name="root")) as tree:
+            if where == "running":
+                assert await tree.tick_exactly_once() is RUNNING
+            with pytest.raises(aiobt.NodeError, match=rf"on_{where}\(\) raised KeyError") as info:
+                await tree.tick_exactly_once()
+        assert info.value.__cause__ is original
+        assert info.value.node_path == f"root/{node.name}"
+
+    @pytest.mark.parametrize("factory", [Steps, AsyncSteps])
+    async def test_on_halted_when_running(self, factory: type[Steps]) -> None:
+        """A reactive parent halting the RUNNING node calls on_halted once; it goes IDLE."""
+        allowed = Check(True)
+        node = factory(SUCCESS, running_ticks=100)
+        async with aiobt.Tree(aiobt.ReactiveSequence(allowed, node)) as tree:
+            assert await tree.tick_exactly_once() is RUNNING
+            assert not node.is_halt_requested
+            allowed.result = False
+            assert await tree.tick_exactly_once() is FAILURE
+            assert node.calls == ["start", "halted"]
+            assert node.status is IDLE
+            assert node.is_halt_requested
+
+    @pytest.mark.parametrize("factory", [Steps, AsyncSteps])
+    async def test_no_on_halted_when_not_running(self, factory: type[Steps]) -> None:
+        """Halting a node that is IDLE or completed does not call on_halted."""
+        node = factory(start=SUCCESS)
+        blocker = Gated()
+        async with aiobt.Tree(aiobt.Sequence(node, blocker)) as tree:
+            await tree.halt()  # everything IDLE
+            assert node.calls == []
+            assert await tree.tick_exactly_once() is RUNNING
+            assert node.status is SUCCESS  # completed, waiting for the sequence to finish
+            await tree.halt()
+            assert node.calls == ["start"]
+            assert node.status is IDLE
+
+    async def test_halt_requested_resets_on_start(self) -> None:
+        """is_halt_requested is True after a halt, and False again once restarted."""
+        node = Steps(SUCCESS, running_ticks=100)
+        async with aiobt.Tree(node) as tree:
+            assert await tree.tick_exactly_once() is RUNNING
+            await tree.halt()
+            assert node.is_halt_requested
+            assert await tree.tick_exactly_once() is RUNNING
+            assert not node.is_halt_requested
+            assert node.calls == ["start", "halted", "start"]
+
+    @pytest.mark.parametrize("factory", [Steps, AsyncSteps])
+    @pytest.mark.parametrize("start", [SUCCESS, FAILURE])
+    async def test_completed_node_keeps_status(self, factory: type[Steps], start: Status) -> None:
+        """Ticked again before its parent reset it, a completed node returns its status."""
+        node = factory(start=start)
+        async with aiobt.Tree(TickTwice(node)) as tree:
+            assert await tree.tick_exactly_once() is start
+        assert node.calls == ["start"]  # neither on_start nor on_running the second time
+
+    async def test_never_wakes_by_itself(self) -> None:
+        """A RUNNING StatefulAction does not emit the wake-up signal: tick_once ticks once."""
+        node = Steps(SUCCESS, running_ticks=100)
+        async with aiobt.Tree(node) as tree:
+            assert await tree.tick_once() is RUNNING
+            assert await tree.tick_once() is RUNNING
+            assert tree.root_ticks == 2
+
+
+class TestAction:
+    """Action: async def run() as a task of the tree."""
+
+    async def test_running_until_the_task_ends(self) -> None:
+        """The first tick starts run() and returns RUNNING; so do later ticks until it ends."""
+        node = Gated(True)
+        tree = aiobt.Tree(node)
+        log = record(tree)
+        async with tree:
+            assert await tree.tick_exactly_once() is RUNNING
+            assert node.status is RUNNING
+            await anyio.wait_all_tasks_blocked()
+            assert node.runs == 1
+            for _ in range(3):
+                assert await tree.tick_exactly_once() is RUNNING
+                await anyio.wait_all_tasks_blocked()
+            assert node.runs == 1  # started once, not once per tick
+            node.gate.set()
+            await anyio.wait_all_tasks_blocked()
+            assert node.status is RUNNING  # the result waits for the next tick
+            assert await tree.tick_exactly_once() is SUCCESS
+        assert log == [
+            ("Gated", IDLE, RUNNING),
+            ("Gated", RUNNING, SUCCESS),
+            ("Gated", SUCCESS, IDLE),
+        ]
+
+    async def test_end_of_task_wakes_the_tree(self) -> None:
+        """When run() ends, the tree is woken: tick_while_running returns without help."""
+        node = Gated(False)
+        async with aiobt.Tree(node) as tree, anyio.create_task_group() as tg:
+            results: list[Status] = []
+
+            async def drive() -> None:
+                results.append(await tree.tick_while_running())
+
+            tg.start_soon(drive)
+            await anyio.wait_all_tasks_blocked()
+            assert results == []
+            assert tree.root_ticks == 1
+            node.gate.set()
+        assert results == [FAILURE]
+        assert tree.root_ticks == 2
+
+    @pytest.mark.parametrize(
+        ("result", "expected"),
+        [
+            (None, SUCCESS),
+            (True, SUCCESS),
+            (SUCCESS, SUCCESS),
+            (False, FAILURE),
+            (FAILURE, FAILURE),
+        ],
+    )
+    async def test_results(self, result: object, expected: Status) -> None:
+        """None means SUCCESS; bools and SUCCESS/FAILURE are taken as they are."""
+        node = Gated(result)
+        node.gate.set()
+        async with aiobt.Tree(node) as tree:
+            assert await tree.tick_while_running() is expected
+
+    @pytest.mark.parametrize("result", [RUNNING, IDLE, "ok", 1])
+    async def test_invalid_result(self, result: object) -> None:
+        """Any other result surfaces from the next tick as a NodeStatusError."""
+        node = Gated(result, name="act")
+        node.gate.set()
+        async with aiobt.Tree(aiobt.Sequence(node, name="root")) as tree:
+            with pytest.raises(aiobt.NodeStatusError) as info:
+                await tree.tick_while_running()
+        assert info.value.node_path == "root/act"
+        assert repr(result) in str(info.value)
+        assert "run()" in str(info.value)
+
+    async def test_invalid_result_has_no_bogus_cause(self) -> None:
+        """The NodeStatusError for an invalid result is not its own __cause__."""
+        node = Gated(42)
+        node.gate.set()
+        async with aiobt.Tree(node) as tree:
+            with pytest.raises(aiobt.NodeStatusError) as info:
+                await tree.tick_while_running()
+        assert info.value.__cause__ is not info.value
+
+    async def test_exception_surfaces_from_next_tick(self) -> None:
+        """An exception from run() is raised by the next tick as a NodeError with __cause__."""
+        original = ConnectionError("link lost")
+        node = Gated(original, name="act")
+        async with aiobt.Tree(aiobt.Sequence(node, name="root")) as tree:
+            assert await tree.tick_exactly_once() is RUNNING
+            node.gate.set()
+            await anyio.wait_all_tasks_blocked()  # the task has ended, nothing raised yet
+            with pytest.raises(aiobt.NodeError) as info:
+                await tree.tick_exactly_once()
+            error = info.value
+            assert type(error) is aiobt.NodeError
+            assert error.__cause__ is original
+            assert error.node_path == "root/act"
+            assert error.node_id == "Gated"
+            assert "'root/act'" in str(error)
+            assert "ConnectionError" in str(error)
+            assert node.status is IDLE  # can be started again
+            node.result = True
+            assert await tree.tick_while_running() is SUCCESS
+            assert node.runs == 2
+
+    async def test_exception_from_tick_while_running(self) -> None:
+        """tick_while_running raises the NodeError too (not an ExceptionGroup)."""
+        original = ZeroDivisionError("oops")
+        node = Gated(original)
+        node.gate.set()
+        async with aiobt.Tree(node) as tree:
+            with pytest.raises(aiobt.NodeError) as info:
+                await tree.tick_while_running()
+        assert info.value.__cause__ is original
+
+    async def test_node_error_from_run_keeps_its_cause(self) -> None:
+        """A NodeError raised by run() (a nested tree failed) keeps its own __cause__."""
+        original = ValueError("inner failure")
+
+        class RunsInnerTree(aiobt.Action):
+            async def run(self) -> Status:
+                async with aiobt.Tree(Check(original, name="inner")) as inner:
+                    return await inner.tick_while_running()
+
+        async with aiobt.Tree(RunsInnerTree()) as tree:
+            with pytest.raises(aiobt.NodeError) as info:
+                await tree.tick_while_running()
+        assert info.value.node_path == "inner"
+        assert info.value.__cause__ is original
+
+    async def test_completed_not_reset_keeps_status(self) -> None:
+        """Ticked again before its parent reset it, a finished Action returns its result."""
+        node = Gated(False)
+        node.gate.set()
+
+        class TickUntilDoneThenAgain(aiobt.ControlNode):
+            async def tick(self) -> Status:
+                (child,) = self.children
+                status = await child.execute_tick()
+                if status is RUNNING:
+                    return RUNNING
+                again = await child.execute_tick()
+                await self.reset_children()
+                return again
+
+        async with aiobt.Tree(TickUntilDoneThenAgain(node)) as tree:
+            assert await tree.tick_while_running() is FAILURE
+        assert node.runs == 1
+
+    async def test_restarts_after_completion(self) -> None:
+        """Each run of the tree starts a new task."""
+        node = Gated(True)
+        node.gate.set()
+        async with aiobt.Tree(node) as tree:
+            for _ in range(3):
+                assert await tree.tick_while_running() is SUCCESS
+        assert node.runs == 3
+
+
+class TestFunctionForms:
+    """@aiobt.action and @aiobt.condition."""
+
+    async def test_async_def_is_action(self) -> None:
+        """@action on an async def gives an Action type that awaits the function."""
+        calls: list[str] = []
+
+        @aiobt.action
+        async def say(message: str, times: int = 1) -> None:
+            await anyio.lowlevel.checkpoint()
+            calls.extend([message] * times)
+
+        assert issubclass(say, aiobt.Action)
+        assert say.node_id == "say"
+        node = say(message="hi", times=2)
+        assert isinstance(node, aiobt.Action)
+        assert node.name == "say"
+        async with aiobt.Tree(node) as tree:
+            assert await tree.tick_exactly_once() is RUNNING
+            assert await tree.tick_while_running() is SUCCESS
+        assert calls == ["hi", "hi"]
+
+    async def test_def_is_sync_action(self) -> None:
+        """@action on a plain function gives a SyncAction type."""
+
+        @aiobt.action
+        def add(a: int, b: int) -> bool:
+            return a + b == 3
+
+        assert issubclass(add, aiobt.SyncAction)
+        assert not issubclass(add, aiobt.Action)
+        assert add.node_id == "add"
+        assert await tick_alone(add(a=1, b=2)) is SUCCESS
+        assert await tick_alone(add(a=1, b=1)) is FAILURE
+
+    @pytest.mark.parametrize("is_async", [False, True])
+    async def test_condition(self, is_async: bool) -> None:
+        """@condition gives a Condition type, from a sync or async function."""
+
+        async def above_async(level: float) -> bool:
+            await anyio.lowlevel.checkpoint()
+            return level > 20
+
+        def above_sync(level: float) -> bool:
+            return level > 20
+
+        function = above_async if is_async else above_sync
+        function.__name__ = "above"
+        node_type = aiobt.condition(function)
+        assert issubclass(node_type, aiobt.Condition)
+        assert node_type.node_id == "above"
+        assert await tick_alone(node_type(level=50)) is SUCCESS
+        assert await tick_alone(node_type(level=5)) is FAILURE
+
+    @pytest.mark.parametrize(
+        "kwargs",
+        [{}, {"message": "a", "volume": 3}, {"msg": "a"}],
+        ids=["missing", "extra", "typo"],
+    )
+    async def test_bad_kwargs(self, kwargs: dict[str, Any]) -> None:
+        """Wrong keyword arguments raise TreeDefinitionError naming the node type."""
+
+        @aiobt.action
+        async def say(message: str) -> None:
+            await anyio.lowlevel.checkpoint()
+
+        with pytest.raises(aiobt.TreeDefinitionError, match="'say'"):
+            say(**kwargs)
+
+    async def test_bad_kwargs_condition(self) -> None:
+        """The same check applies to conditions."""
+
+        @aiobt.condition
+        def ready(flag: bool) -> bool:
+            return flag
+
+        with pytest.raises(aiobt.TreeDefinitionError, match="'ready'"):
+            ready(flags=True)
+
+    async def test_name_and_path(self) -> None:
+        """name= sets the instance name; the ID stays the function name."""
+
+        @aiobt.action
+        def noop() -> None:
+            return None
+
+        first, second = noop(name="first"), noop()
+        tree = aiobt.Tree(aiobt.Sequence(first, second, name="root"))
+        assert (first.name, first.node_id, first.path) == ("first", "noop", "root/first")
+        assert (second.name, second.node_id, second.path) == ("noop", "noop", "root/noop")
+        async with tree:
+            assert await tree.tick_exactly_once() is SUCCESS
+
+    async def test_instances_are_independent(self) -> None:
+        """Two nodes of one function type keep their own parameters."""
+        heard: list[str] = []
+
+        @aiobt.action
+        async def say(message: str) -> None:
+            await anyio.lowlevel.checkpoint()
+            heard.append(message)
+
+        async with aiobt.Tree(aiobt.Sequence(say(message="a"), say(message="b"))) as tree:
+            assert await tree.tick_while_running() is SUCCESS
+        assert heard == ["a", "b"]
+
+    async def test_exception_is_wrapped(self) -> None:
+        """An exception from the function surfaces as a NodeError naming the node."""
+        original = RuntimeError("no")
+
+        @aiobt.action
+        async def fail() -> None:
+            await anyio.lowlevel.checkpoint()
+            raise original
+
+        async with aiobt.Tree(fail()) as tree:
+            with pytest.raises(aiobt.NodeError, match="'fail'") as info:
+                await tree.tick_while_running()
+        assert info.value.__cause__ is original
+
+    def test_not_a_function(self) -> None:
+        """Decorating something that is not callable is a TreeDefinitionError."""
+        not_callable: Callable[..., Any] = 42  # type: ignore[assignment]
+        with pytest.raises(aiobt.TreeDefinitionError):
+            aiobt.condition(not_callable)
