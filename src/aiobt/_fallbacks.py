@@ -75,7 +75,8 @@ class Fallback(ControlNode):
                 return RUNNING
             elif status is SUCCESS:
                 self._index = 0
-                await self.reset_children()
+                if not self._reset_completed_children():
+                    await self.reset_children()
                 self._set_status(SUCCESS)
                 return SUCCESS
             elif status is SKIPPED:
@@ -84,7 +85,8 @@ class Fallback(ControlNode):
             else:
                 raise self._idle_child(child)
         all_skipped = self._skipped == count
-        await self.reset_children()
+        if not self._reset_completed_children():
+            await self.reset_children()
         self._index = 0
         self._skipped = 0
         if all_skipped:
@@ -140,14 +142,16 @@ class ReactiveFallback(ControlNode):
                         await self.halt_child(other)
                 return RUNNING
             elif status is SUCCESS:
-                await self.reset_children()
+                if not self._reset_completed_children():
+                    await self.reset_children()
                 self._set_status(SUCCESS)
                 return SUCCESS
             elif status is SKIPPED:
                 await self.halt_child(index)
             else:
                 raise self._idle_child(child)
-        await self.reset_children()
+        if not self._reset_completed_children():
+            await self.reset_children()
         if all_skipped:
             return SKIPPED
         self._set_status(FAILURE)

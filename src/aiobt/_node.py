@@ -241,6 +241,21 @@ class ControlNode(Node):
         await self.reset_children()
         self.reset_status()
 
+    def _reset_completed_children(self) -> bool:
+        """Reset children to IDLE up to the first RUNNING one; True if there was none.
+
+        The hot-path half of :meth:`reset_children`: it needs no coroutine.  When it
+        returns False, ``await self.reset_children()`` finishes the job in BT.CPP's order.
+        """
+        for child in self._children:
+            status = child._status
+            if status is IDLE:
+                continue
+            if status is RUNNING:
+                return False
+            child._set_status(IDLE)
+        return True
+
     async def reset_children(self) -> None:
         """Halt every RUNNING child and set every child IDLE (BT.CPP's ``resetChildren``)."""
         for child in self._children:

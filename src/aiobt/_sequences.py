@@ -75,7 +75,8 @@ class Sequence(ControlNode):
                 return RUNNING
             elif status is FAILURE:
                 self._index = 0
-                await self.reset_children()
+                if not self._reset_completed_children():
+                    await self.reset_children()
                 self._set_status(FAILURE)
                 return FAILURE
             elif status is SKIPPED:
@@ -84,7 +85,8 @@ class Sequence(ControlNode):
             else:
                 raise self._idle_child(child)
         all_skipped = self._skipped == count
-        await self.reset_children()
+        if not self._reset_completed_children():
+            await self.reset_children()
         self._index = 0
         self._skipped = 0
         if all_skipped:
@@ -162,7 +164,8 @@ class SequenceWithMemory(ControlNode):
             else:
                 raise self._idle_child(child)
         all_skipped = self._skipped == count
-        await self.reset_children()
+        if not self._reset_completed_children():
+            await self.reset_children()
         self._index = 0
         self._skipped = 0
         if all_skipped:
@@ -203,14 +206,16 @@ class ReactiveSequence(ControlNode):
                         await self.halt_child(other)
                 return RUNNING
             elif status is FAILURE:
-                await self.reset_children()
+                if not self._reset_completed_children():
+                    await self.reset_children()
                 self._set_status(FAILURE)
                 return FAILURE
             elif status is SKIPPED:
                 await self.halt_child(index)
             else:
                 raise self._idle_child(child)
-        await self.reset_children()
+        if not self._reset_completed_children():
+            await self.reset_children()
         if all_skipped:
             return SKIPPED
         self._set_status(SUCCESS)
