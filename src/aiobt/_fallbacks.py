@@ -21,7 +21,7 @@ the next child starts.
 
 from __future__ import annotations
 
-from ._node import ControlNode, Node
+from ._node import ControlNode, Node, _halt_and_reset
 from ._status import FAILURE, IDLE, RUNNING, SKIPPED, SUCCESS, Status
 
 __all__ = ["AsyncFallback", "Fallback", "ReactiveFallback"]
@@ -132,14 +132,15 @@ class ReactiveFallback(ControlNode):
         self._set_status(RUNNING)
         children = self._children
         all_skipped = True
-        for index, child in enumerate(children):
+        for child in children:
             status = await child.execute_tick()
             if status is FAILURE:
                 all_skipped = False
             elif status is RUNNING:
-                for other in range(len(children)):
-                    if other != index:
-                        await self.halt_child(other)
+                # Halt a RUNNING sibling, reset the completed ones (BT.CPP: haltChild(i)
+                # for every i != index).
+                if not self._reset_completed_children(child):
+                    await self._reset_children(child)
                 return RUNNING
             elif status is SUCCESS:
                 if not self._reset_completed_children():
@@ -147,7 +148,7 @@ class ReactiveFallback(ControlNode):
                 self._set_status(SUCCESS)
                 return SUCCESS
             elif status is SKIPPED:
-                await self.halt_child(index)
+                await _halt_and_reset(child)
             else:
                 raise self._idle_child(child)
         if not self._reset_completed_children():

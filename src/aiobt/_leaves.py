@@ -110,7 +110,11 @@ class Condition(LeafNode):
                 status = FAILURE
             else:
                 raise _invalid(self, "check()", result, "a bool, Status.SUCCESS or Status.FAILURE")
-        self._set_status(status)
+        previous = self._status  # inlined _set_status: conditions are the hottest leaves
+        if previous is not status:
+            self._status = status
+            if self._observers:
+                self._notify(previous, status)
         return status
 
 

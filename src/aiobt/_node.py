@@ -164,10 +164,13 @@ class Node:
         previous = self._status
         if previous is not status:
             self._status = status
-            observers = self._observers
-            if observers:
-                for observer in observers:
-                    observer(self, previous, status)
+            if self._observers:
+                self._notify(previous, status)
+
+    def _notify(self, previous: Status, status: Status) -> None:
+        # Hot paths inline _set_status as "store, then _notify if there are observers".
+        for observer in self._observers:
+            observer(self, previous, status)
 
     def reset_status(self) -> None:
         """Set the status to IDLE without halting (BT.CPP's ``resetStatus``)."""
@@ -211,6 +214,13 @@ class Node:
         return child
 
 
+async def _halt_and_reset(node: Node) -> None:
+    """Halt *node* if it is RUNNING, then set it IDLE: how parents stop one child."""
+    if node._status is RUNNING:
+        await node.halt_node()
+    node.reset_status()
+
+
 class LeafNode(Node):
     """A node without children: actions and conditions."""
 
@@ -241,24 +251,34 @@ class ControlNode(Node):
         await self.reset_children()
         self.reset_status()
 
-    def _reset_completed_children(self) -> bool:
-        """Reset children to IDLE up to the first RUNNING one; True if there was none.
+    def _reset_completed_children(self, keep: Node | None = None) -> bool:
+        """Reset children (but *keep*) to IDLE up to the first RUNNING one; True if none runs.
 
         The hot-path half of :meth:`reset_children`: it needs no coroutine.  When it
-        returns False, ``await self.reset_children()`` finishes the job in BT.CPP's order.
+        returns False, ``await self._reset_children(keep)`` finishes the job in BT.CPP's
+        order (children in order; RUNNING ones halted, then reset).
         """
         for child in self._children:
+            if child is keep:
+                continue
             status = child._status
             if status is IDLE:
                 continue
             if status is RUNNING:
                 return False
-            child._set_status(IDLE)
+            child._status = IDLE  # inlined _set_status(IDLE)
+            if child._observers:
+                child._notify(status, IDLE)
         return True
 
     async def reset_children(self) -> None:
         """Halt every RUNNING child and set every child IDLE (BT.CPP's ``resetChildren``)."""
+        await self._reset_children(None)
+
+    async def _reset_children(self, keep: Node | None) -> None:
         for child in self._children:
+            if child is keep:
+                continue
             status = child._status
             if status is IDLE:
                 continue
@@ -275,10 +295,7 @@ class ControlNode(Node):
 
     async def halt_child(self, index: int) -> None:
         """Halt child *index* if it is RUNNING, then set it IDLE (BT.CPP's ``haltChild``)."""
-        child = self._children[index]
-        if child._status is RUNNING:
-            await child.halt_node()
-        child.reset_status()
+        await _halt_and_reset(self._children[index])
 
 
 class DecoratorNode(Node):
@@ -322,7 +339,4 @@ class DecoratorNode(Node):
 
     async def reset_child(self) -> None:
         """Halt the child if it is RUNNING, then set it IDLE (BT.CPP's ``resetChild``)."""
-        child = self._child
-        if child._status is RUNNING:
-            await child.halt_node()
-        child.reset_status()
+        await _halt_and_reset(self._child)

@@ -21,7 +21,7 @@ reactive ancestors re-check their conditions between children.
 
 from __future__ import annotations
 
-from ._node import ControlNode, Node
+from ._node import ControlNode, Node, _halt_and_reset
 from ._status import FAILURE, IDLE, RUNNING, SKIPPED, SUCCESS, Status
 
 __all__ = ["AsyncSequence", "ReactiveSequence", "Sequence", "SequenceWithMemory"]
@@ -196,14 +196,15 @@ class ReactiveSequence(ControlNode):
         self._set_status(RUNNING)
         children = self._children
         all_skipped = True
-        for index, child in enumerate(children):
+        for child in children:
             status = await child.execute_tick()
             if status is SUCCESS:
                 all_skipped = False
             elif status is RUNNING:
-                for other in range(len(children)):
-                    if other != index:
-                        await self.halt_child(other)
+                # Halt a RUNNING sibling, reset the completed ones (BT.CPP: haltChild(i)
+                # for every i != index).
+                if not self._reset_completed_children(child):
+                    await self._reset_children(child)
                 return RUNNING
             elif status is FAILURE:
                 if not self._reset_completed_children():
@@ -211,7 +212,7 @@ class ReactiveSequence(ControlNode):
                 self._set_status(FAILURE)
                 return FAILURE
             elif status is SKIPPED:
-                await self.halt_child(index)
+                await _halt_and_reset(child)
             else:
                 raise self._idle_child(child)
         if not self._reset_completed_children():
