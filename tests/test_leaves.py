@@ -183,9 +183,9 @@ class TestCondition:
         assert node.calls == 3
 
     @pytest.mark.parametrize("factory", [Check, AsyncCheck])
-    @pytest.mark.parametrize("result", [42, 1, "yes", RUNNING, IDLE, Status.SKIPPED])
+    @pytest.mark.parametrize("result", [42, 1, "yes", RUNNING, IDLE])
     async def test_invalid_result(self, factory: type[Check], result: object) -> None:
-        """Anything else than a bool or SUCCESS/FAILURE is a NodeStatusError naming it."""
+        """Anything but a bool, SUCCESS/FAILURE or SKIPPED is a NodeStatusError naming it."""
         node = factory(result, name="probe")
         with pytest.raises(aiobt.NodeStatusError) as info:
             await tick_alone(aiobt.Sequence(node, name="root"))
@@ -351,7 +351,7 @@ class TestStatefulAction:
             assert await tree.tick_exactly_once() is expected
 
     @pytest.mark.parametrize("factory", [Steps, AsyncSteps])
-    @pytest.mark.parametrize("start", [IDLE, None, "go", Status.SKIPPED])
+    @pytest.mark.parametrize("start", [IDLE, None, "go"])
     async def test_invalid_start(self, factory: type[Steps], start: object) -> None:
         """on_start returning IDLE, None or a non-status is a NodeStatusError."""
         with pytest.raises(aiobt.NodeStatusError, match=r"on_start\(\)") as info:

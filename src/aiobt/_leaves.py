@@ -23,13 +23,15 @@ from __future__ import annotations
 
 import inspect
 from collections.abc import Awaitable, Callable
+from dataclasses import dataclass
 from typing import Any, ClassVar, NoReturn, TypeVar, overload
 
 import anyio
+import anyio.lowlevel
 
-from ._exceptions import NodeError, NodeStatusError, TreeDefinitionError
+from ._exceptions import AiobtInternalError, NodeError, NodeStatusError, TreeDefinitionError
 from ._node import LeafNode
-from ._status import FAILURE, IDLE, RUNNING, SUCCESS, Result, Status
+from ._status import FAILURE, IDLE, RUNNING, SKIPPED, SUCCESS, Result, Status
 
 __all__ = [
     "Action",
@@ -46,13 +48,65 @@ __all__ = [
 _PENDING: Any = object()  # an Action's outcome while its task has not finished
 
 
-def _invalid(node: LeafNode, method: str, value: object, expected: str) -> NodeStatusError:
-    hint = ""
-    if value is None and "None" not in expected:
-        hint = " (did you forget a return statement?)"
-    return node._node_error(  # type: ignore[return-value]
-        f"{method} returned {value!r}{hint}; it must return {expected}", NodeStatusError
+def _coerce(node: LeafNode, method: str, value: object, accepts: _Accepts) -> Status:
+    """Convert what user code returned to a Status (the slow path), or raise.
+
+    Fast paths in the ticks handle ``True``/``False``/SUCCESS/FAILURE inline; this also
+    accepts numpy booleans, and None/RUNNING/SKIPPED where the leaf kind allows them.
+    """
+    if value is True or value is SUCCESS:
+        return SUCCESS
+    if value is False or value is FAILURE:
+        return FAILURE
+    kind = type(value)
+    if kind.__module__ == "numpy" and kind.__name__ in ("bool_", "bool"):
+        return SUCCESS if value else FAILURE
+    if value is None and accepts.none:
+        return SUCCESS
+    if value is RUNNING and accepts.running:
+        return RUNNING
+    if value is SKIPPED and accepts.skipped:
+        return SKIPPED
+    if value is RUNNING and accepts.running_hint:
+        message = f"{method} returned {value!r}; {accepts.running_hint}"
+        raise node._node_error(message, NodeStatusError)
+    hint = " (did you forget a return statement?)" if value is None else ""
+    raise node._node_error(
+        f"{method} returned {value!r}{hint}; it must return {accepts.expected}", NodeStatusError
     )
+
+
+@dataclass(frozen=True, slots=True)
+class _Accepts:
+    """What one kind of leaf accepts from user code, besides bools and SUCCESS/FAILURE."""
+
+    expected: str
+    none: bool = False
+    running: bool = False
+    skipped: bool = True
+    running_hint: str = ""
+
+
+_CONDITION = _Accepts("a bool, SUCCESS, FAILURE or SKIPPED")
+_SYNC_ACTION = _Accepts(
+    "SUCCESS, FAILURE, SKIPPED, a bool or None",
+    none=True,
+    running_hint="a SyncAction must never return RUNNING; use an Action (async def run) "
+    "or a StatefulAction for work that takes more than one tick",
+)
+_STATEFUL = _Accepts("RUNNING, SUCCESS, FAILURE, SKIPPED or a bool", running=True)
+_ACTION = _Accepts(
+    "SUCCESS, FAILURE, a bool or None",
+    none=True,
+    skipped=False,
+    running_hint="an Action's run() returns when the work is done (SUCCESS or FAILURE); "
+    "while it awaits, the node is RUNNING by itself",
+)
+
+
+def _is_async(fn: Callable[..., Any]) -> bool:
+    # Decorated coroutine functions (functools.wraps) and partials count as async too.
+    return inspect.iscoroutinefunction(fn) or inspect.iscoroutinefunction(inspect.unwrap(fn))
 
 
 def _raise_wrapped(node: LeafNode, method: str, exc: Exception) -> NoReturn:
@@ -103,13 +157,9 @@ class Condition(LeafNode):
         elif result is False or result is FAILURE:
             status = FAILURE
         else:
-            result = await _call_user(self, "check()", result)
-            if result is True or result is SUCCESS:
-                status = SUCCESS
-            elif result is False or result is FAILURE:
-                status = FAILURE
-            else:
-                raise _invalid(self, "check()", result, "a bool, Status.SUCCESS or Status.FAILURE")
+            status = _coerce(self, "check()", await _call_user(self, "check()", result), _CONDITION)
+            if status is SKIPPED:
+                return status
         previous = self._status  # inlined _set_status: conditions are the hottest leaves
         if previous is not status:
             self._status = status
@@ -147,19 +197,10 @@ class SyncAction(LeafNode):
         elif result is False or result is FAILURE:
             status = FAILURE
         else:
-            result = await _call_user(self, "run()", result)
-            if result is None or result is True or result is SUCCESS:
-                status = SUCCESS
-            elif result is False or result is FAILURE:
-                status = FAILURE
-            elif result is RUNNING:
-                raise self._node_error(
-                    "a SyncAction must never return RUNNING; use an Action (async def run) "
-                    "or a StatefulAction for work that takes more than one tick",
-                    NodeStatusError,
-                )
-            else:
-                raise _invalid(self, "run()", result, "SUCCESS, FAILURE, a bool or None")
+            status = _coerce(self, "run()", await _call_user(self, "run()", result), _SYNC_ACTION)
+            if status is SKIPPED:
+                self.reset_status()  # SKIPPED is never stored: back to IDLE
+                return status
         self._set_status(status)
         return status
 
@@ -217,17 +258,15 @@ class StatefulAction(LeafNode):
             result = call()
         except Exception as exc:
             _raise_wrapped(self, method, exc)
-        if result.__class__ is not Status and result.__class__ is not bool:
-            result = await _call_user(self, method, result)
-        if result is True:
-            result = SUCCESS
-        elif result is False:
-            result = FAILURE
-        if result is not RUNNING and result is not SUCCESS and result is not FAILURE:
-            raise _invalid(self, method, result, "RUNNING, SUCCESS, FAILURE or a bool")
-        assert isinstance(result, Status)
-        self._set_status(result)
-        return result
+        if result is RUNNING or result is SUCCESS or result is FAILURE:
+            new = result
+        else:
+            new = _coerce(self, method, await _call_user(self, method, result), _STATEFUL)
+            if new is SKIPPED:
+                return new
+        assert isinstance(new, Status)
+        self._set_status(new)
+        return new
 
     async def halt(self) -> None:
         """Call ``on_halted()`` if RUNNING, then go IDLE."""
@@ -268,6 +307,15 @@ class Action(LeafNode):
         self._halting = False
         self._task_alive = False
 
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        run = cls.__dict__.get("run")
+        if run is not None and not _is_async(run):
+            raise TreeDefinitionError(
+                f"{cls.__qualname__}.run() must be 'async def': an Action runs as a task. "
+                "For work that finishes within one tick, subclass aiobt.SyncAction instead"
+            )
+
     async def run(self) -> Result:
         """Do the work; return SUCCESS/FAILURE, a bool, or None for SUCCESS."""
         raise NotImplementedError(f"{type(self).__name__} must implement 'async def run(self)'")
@@ -278,10 +326,10 @@ class Action(LeafNode):
         if status is RUNNING:
             outcome = self._outcome
             if outcome is _PENDING:
-                if self._task_alive:
-                    return RUNNING
-                # The task ended without a result: a halt was cancelled while it waited
-                # for the cleanup, or the task group was cancelled. Start afresh.
+                if self._task_alive or self._done is not None:
+                    return RUNNING  # still running, or a halt is finishing
+                # The task ended without a result and nobody is halting it: a halt was
+                # cancelled while it waited for the cleanup.  Start afresh.
                 self.reset_status()
             else:
                 self._outcome = _PENDING
@@ -294,6 +342,8 @@ class Action(LeafNode):
                 _raise_wrapped(self, "run()", outcome)
         elif status is not IDLE:
             return status
+        if self._task_alive:  # pragma: no cover - guarded by halt() and the tree
+            raise AiobtInternalError(f"{self.path!r} would start while its last run is alive")
         self.tree._spawn(self._run_task, self.path)
         self._outcome = _PENDING
         self._halting = False
@@ -314,10 +364,22 @@ class Action(LeafNode):
                     elif result is False or result is FAILURE:
                         outcome = FAILURE
                     else:
-                        expected = "SUCCESS, FAILURE, a bool or None"
-                        outcome = _invalid(self, "run()", result, expected)
+                        outcome = _coerce(self, "run()", result, _ACTION)
         except Exception as exc:
             outcome = exc
+        except BaseException as exc:
+            if self._halting or not isinstance(exc, anyio.get_cancelled_exc_class()):
+                raise
+            # A cancellation that did not come from a halt: either the tree's task group
+            # is being cancelled (then the checkpoint raises again and it propagates) or
+            # run() awaited something that was cancelled under it (asyncio), which is an
+            # error of this node.
+            await anyio.lowlevel.checkpoint_if_cancelled()
+            outcome = self._node_error(
+                f"run() raised {type(exc).__name__}, but neither a halt nor the tree "
+                "cancelled it (did it await something that was cancelled elsewhere?)"
+            )
+            outcome.__cause__ = exc
         finally:
             self._scope = None
             self._task_alive = False
@@ -415,17 +477,26 @@ _N = TypeVar("_N", bound=_FunctionNode)
 
 
 def _node_type(base: type[_N], fn: Callable[..., Any]) -> type[_N]:
-    if not callable(fn):
-        raise TreeDefinitionError(f"@{base.__name__} needs a function, got {fn!r}")
+    name = getattr(fn, "__name__", None)
+    if not callable(fn) or not isinstance(name, str) or not name.isidentifier():
+        raise TreeDefinitionError(
+            f"@{base.__name__} needs a named function (def or async def), got {fn!r}"
+        )
+    signature = inspect.signature(fn)
+    if "name" in signature.parameters:
+        raise TreeDefinitionError(
+            f"{name}() has a parameter called 'name', which is reserved for the node's "
+            "instance name; rename the parameter"
+        )
     namespace = {
         "__module__": getattr(fn, "__module__", __name__),
-        "__qualname__": getattr(fn, "__qualname__", fn.__name__),
+        "__qualname__": getattr(fn, "__qualname__", name),
         "__doc__": fn.__doc__,
-        "node_id": fn.__name__,
+        "node_id": name,
         "_function": staticmethod(fn),
-        "_signature": inspect.signature(fn),
+        "_signature": signature,
     }
-    node_type = type(fn.__name__, (base,), namespace)
+    node_type = type(name, (base,), namespace)
     node_type.__wrapped__ = fn  # type: ignore[attr-defined]
     return node_type
 
@@ -438,7 +509,8 @@ def action(fn: Callable[..., Any]) -> type[FunctionAction | FunctionSyncAction]:
     """Make a node type from a function: ``async def`` gives an :class:`Action`.
 
     A plain function gives a :class:`SyncAction`.  The function's parameters are given
-    as keyword arguments when the node is created; the node's ID is the function name::
+    as arguments when the node is created (``name=`` is reserved for the node's
+    instance name); the node's ID is the function name::
 
         @aiobt.action
         async def say(message: str) -> None:
@@ -446,7 +518,7 @@ def action(fn: Callable[..., Any]) -> type[FunctionAction | FunctionSyncAction]:
 
         tree = aiobt.Tree(aiobt.Sequence(say(message="hello"), say(message="bye")))
     """
-    if inspect.iscoroutinefunction(fn):
+    if _is_async(fn):
         return _node_type(FunctionAction, fn)
     return _node_type(FunctionSyncAction, fn)
 

@@ -30,12 +30,6 @@ if TYPE_CHECKING:
 
 __all__ = ["ControlNode", "DecoratorNode", "LeafNode", "Node", "Observer"]
 
-Observer: TypeAlias = "Callable[[Node, Status, Status], None]"
-"""A status observer: called as ``observer(node, previous, new)`` on every change of a
-node's stored status, in the order the changes happen."""
-
-_NO_OBSERVERS: list[Observer] = []  # shared by nodes outside a tree; never appended to
-
 
 class Node:
     """The base of every node.
@@ -59,11 +53,15 @@ class Node:
         super().__init_subclass__(**kwargs)
         if "node_id" not in cls.__dict__:
             cls.node_id = cls.__name__
-        if "tick" in cls.__dict__ and "execute_tick" not in cls.__dict__:
-            if cls.__dict__.get("_tick_stores_status", False):
-                cls.execute_tick = cls.__dict__["tick"]  # type: ignore[method-assign]
-            else:
-                cls.execute_tick = cls._generic_execute_tick  # type: ignore[method-assign]
+        if "execute_tick" in cls.__dict__:
+            return  # the class drives its own ticks
+        # The class whose tick() this class uses (possibly a mixin): only a tick that
+        # declares it stores its own status may stand in for execute_tick().
+        owner = next(klass for klass in cls.__mro__ if "tick" in vars(klass))
+        if vars(owner).get("_tick_stores_status", False):
+            cls.execute_tick = vars(owner)["tick"]  # type: ignore[method-assign]
+        else:
+            cls.execute_tick = cls._generic_execute_tick  # type: ignore[method-assign]
 
     def __init__(self, *, name: str | None = None) -> None:
         if name is not None and not isinstance(name, str):
@@ -212,6 +210,13 @@ class Node:
             )
         child._parent = self
         return child
+
+
+Observer: TypeAlias = Callable[[Node, Status, Status], None]
+"""A status observer: called as ``observer(node, previous, new)`` on every change of a
+node's stored status, in the order the changes happen."""
+
+_NO_OBSERVERS: list[Observer] = []  # shared by nodes outside a tree; never appended to
 
 
 async def _halt_and_reset(node: Node) -> None:

@@ -66,9 +66,10 @@ class Sequence(ControlNode):
                 raise
             if status is SUCCESS:
                 index += 1
-                if self._asynchronous and previous is IDLE and index < count:
+                tree = self._tree  # BT.CPP: no yield for a node outside a tree
+                if self._asynchronous and previous is IDLE and index < count and tree is not None:
                     self._index = index
-                    self.tree.wake()
+                    tree.wake()
                     return RUNNING
             elif status is RUNNING:
                 self._index = index
@@ -95,10 +96,12 @@ class Sequence(ControlNode):
         return SUCCESS
 
     async def halt(self) -> None:
-        """Forget the current child, then halt as every control does."""
+        """Halt as every control does, then forget the current child."""
+        # BT.CPP clears the counters first; clearing them last is the same unless the
+        # halt is cancelled half-way, and then the index still points at a RUNNING child.
+        await super().halt()
         self._index = 0
         self._skipped = 0
-        await super().halt()
 
 
 class AsyncSequence(Sequence):
@@ -145,8 +148,9 @@ class SequenceWithMemory(ControlNode):
             if status is SUCCESS:
                 index += 1
                 self._index = index
-                if previous is IDLE and index < count:
-                    self.tree.wake()
+                tree = self._tree  # BT.CPP: no yield for a node outside a tree
+                if previous is IDLE and index < count and tree is not None:
+                    tree.wake()
                     return RUNNING
             elif status is RUNNING:
                 self._index = index

@@ -64,7 +64,7 @@ SUCCESS = Status.SUCCESS
 FAILURE = Status.FAILURE
 SKIPPED = Status.SKIPPED
 
-Result: TypeAlias = "Status | bool | None"
+Result: TypeAlias = Status | bool | None
 """What a leaf's user code may return: SUCCESS/FAILURE, a bool, or None for SUCCESS.
 
 Which of these each leaf accepts is stated on the leaf class (an :class:`~aiobt.Action`

@@ -82,6 +82,8 @@ class Tree:
         self._in_root_tick = False
         self._root_tick_done: anyio.Event | None = None
         self._halts = 0
+        self._halt_done: anyio.Event | None = None  # set while a halt() is in progress
+        self._live_tasks = 0
         self._root_ticks = 0
 
     # -- structure ----------------------------------------------------------------------
@@ -148,23 +150,28 @@ class Tree:
         exc_type: type[BaseException] | None,
         exc: BaseException | None,
         traceback: TracebackType | None,
-    ) -> None:
+    ) -> bool | None:
         task_group = self._task_group
         if task_group is None:  # pragma: no cover - only if __aexit__ is called by hand
-            return
-        halted = False
+            return None
+        absorbed = False
         try:
             with anyio.CancelScope(shield=True):
                 await self.halt()
-            halted = True
         finally:
-            if not halted:
-                task_group.cancel_scope.cancel()  # a cleanup failed: make sure no task stays
+            if self._live_tasks:
+                # A cleanup failed (or a task escaped the halt): no task may outlive the tree.
+                task_group.cancel_scope.cancel()
             self._task_group = None
             self._call_soon_threadsafe = None
-            # The exception in flight (if any) propagates by itself; handing it to the
-            # task group would only wrap it in an ExceptionGroup.
-            await task_group.__aexit__(None, None, None)
+            # A cancellation in flight goes to the task group, which may be its origin;
+            # any other exception propagates by itself (the task group would only wrap it
+            # in an ExceptionGroup).
+            if isinstance(exc, anyio.get_cancelled_exc_class()):
+                absorbed = bool(await task_group.__aexit__(exc_type, exc, traceback))
+            else:
+                await task_group.__aexit__(None, None, None)
+        return True if absorbed else None  # True: the task group's own cancellation
 
     def _spawn(self, function: Callable[[], Coroutine[Any, Any, None]], name: str) -> None:
         task_group = self._task_group
@@ -173,7 +180,14 @@ class Tree:
                 f"node {name!r} cannot start: tree {self.name!r} is not running; "
                 "tick it inside 'async with tree:'"
             )
-        task_group.start_soon(function, name=name)
+        self._live_tasks += 1
+        task_group.start_soon(self._run_task, function, name=name)
+
+    async def _run_task(self, function: Callable[[], Coroutine[Any, Any, None]]) -> None:
+        try:
+            await function()
+        finally:
+            self._live_tasks -= 1
 
     # -- the wake-up signal -------------------------------------------------------------
 
@@ -223,6 +237,8 @@ class Tree:
 
     async def tick_exactly_once(self) -> Status:
         """Tick the root once and return its status; a pending wake-up stays pending."""
+        if self._halt_done is not None:
+            await self._wait_for_halt()
         token = self._begin()
         try:
             return await self._root_tick()
@@ -235,6 +251,8 @@ class Tree:
         Before each extra tick the tree passes through the event loop, so other ready
         tasks run first.  Returns IDLE if another task halted the tree meanwhile.
         """
+        if self._halt_done is not None:
+            await self._wait_for_halt()
         token = self._begin()
         try:
             return await self._tick_once(self._halts)
@@ -252,6 +270,8 @@ class Tree:
         """
         if max_sleep is not None and (not math.isfinite(max_sleep) or max_sleep < 0):
             raise ValueError(f"max_sleep must be None or a finite number >= 0, got {max_sleep!r}")
+        if self._halt_done is not None:
+            await self._wait_for_halt()
         token = self._begin()
         halts = self._halts
         try:
@@ -291,6 +311,11 @@ class Tree:
         if status is SUCCESS or status is FAILURE:
             root.reset_status()
         return status
+
+    async def _wait_for_halt(self) -> None:
+        # A tick requested while another task halts the tree runs after the halt.
+        while self._halt_done is not None:
+            await self._halt_done.wait()
 
     def _begin(self) -> object:
         if self._task_group is None:
@@ -334,11 +359,14 @@ class Tree:
                 "actions (it would wait for itself); return FAILURE instead, or halt it "
                 "from the task that ticks it"
             )
+        while self._halt_done is not None:  # one halt at a time
+            await self._halt_done.wait()
         while self._in_root_tick:
             done = self._root_tick_done
             if done is None:
                 done = self._root_tick_done = anyio.Event()
             await done.wait()
+        halt_done = self._halt_done = anyio.Event()
         self._halts += 1
         root = self._root
         try:
@@ -347,6 +375,8 @@ class Tree:
                 await node.halt_node()
             root.reset_status()
         finally:
+            self._halt_done = None
+            halt_done.set()
             event = self._wake_event  # a tick_while_running in another task returns IDLE
             if event is not None:
                 event.set()
