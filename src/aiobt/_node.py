@@ -171,7 +171,11 @@ class Node:
             observer(self, previous, status)
 
     def reset_status(self) -> None:
-        """Set the status to IDLE without halting (BT.CPP's ``resetStatus``)."""
+        """Set the status to IDLE without halting (BT.CPP's ``resetStatus``).
+
+        Not an extension point: parents reset completed children directly on hot paths,
+        so an override would not always run.  Override :meth:`halt` instead.
+        """
         if self._status is not IDLE:
             self._set_status(IDLE)
 
