@@ -6,8 +6,9 @@ tree observer, so what is checked is what a logger would see.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
-from typing import Any
+from typing import Any, ClassVar
 
 import anyio
 import pytest
@@ -18,6 +19,7 @@ from aiobt import Status
 pytestmark = pytest.mark.anyio
 
 IDLE, RUNNING, SUCCESS, FAILURE = Status.IDLE, Status.RUNNING, Status.SUCCESS, Status.FAILURE
+SKIPPED = Status.SKIPPED
 
 Transition = tuple[str, Status, Status]
 
@@ -721,3 +723,363 @@ class TestFunctionForms:
         not_callable: Callable[..., Any] = 42  # type: ignore[assignment]
         with pytest.raises(aiobt.TreeDefinitionError):
             aiobt.condition(not_callable)
+
+
+class bool_:
+    """A stand-in for numpy.bool_ (numpy is not a dependency): the same module and name.
+
+    What numpy comparisons return (``np.float64(x) < 0.1``): not ``True``/``False``,
+    but a scalar whose ``__bool__`` gives the truth value.
+    """
+
+    __module__ = "numpy"
+
+    def __init__(self, value: bool) -> None:
+        self.value = value
+
+    def __bool__(self) -> bool:
+        return self.value
+
+    def __repr__(self) -> str:
+        return f"np.{self.value}"
+
+
+# numpy 2 names the type numpy.bool (numpy.bool_ is an alias of it).
+numpy2_bool = type("bool", (bool_,), {"__module__": "numpy"})
+
+
+class NotNumpyBool(bool_):
+    """The same truthy scalar from another module: not a numpy boolean."""
+
+    __module__ = "mylib"
+
+
+NUMPY_BOOLS = pytest.mark.parametrize("numpy_bool", [bool_, numpy2_bool], ids=["bool_", "bool"])
+TRUTH = pytest.mark.parametrize(("value", "expected"), [(True, SUCCESS), (False, FAILURE)])
+
+
+class TestNumpyBooleans:
+    """A numpy boolean (mirrored by the ``bool_`` stand-in) is accepted as a bool by every leaf."""
+
+    @NUMPY_BOOLS
+    @TRUTH
+    @pytest.mark.parametrize("factory", [Check, AsyncCheck])
+    async def test_condition(
+        self, factory: type[Check], numpy_bool: type[bool_], value: bool, expected: Status
+    ) -> None:
+        """check() returning a numpy boolean gives SUCCESS/FAILURE, stored as such."""
+        node = factory(numpy_bool(value), name="near")
+        tree = aiobt.Tree(node)
+        log = record(tree)
+        async with tree:
+            assert await tree.tick_exactly_once() is expected
+        assert log == [("near", IDLE, expected), ("near", expected, IDLE)]
+
+    @NUMPY_BOOLS
+    @TRUTH
+    @pytest.mark.parametrize("factory", [Do, AsyncDo])
+    async def test_sync_action(
+        self, factory: type[Do], numpy_bool: type[bool_], value: bool, expected: Status
+    ) -> None:
+        """SyncAction.run() returning a numpy boolean gives SUCCESS/FAILURE."""
+        node = factory(numpy_bool(value), name="act")
+        tree = aiobt.Tree(node)
+        log = record(tree)
+        async with tree:
+            assert await tree.tick_exactly_once() is expected
+        assert log == [("act", IDLE, RUNNING), ("act", RUNNING, expected), ("act", expected, IDLE)]
+
+    @NUMPY_BOOLS
+    @TRUTH
+    @pytest.mark.parametrize("factory", [Steps, AsyncSteps])
+    @pytest.mark.parametrize("where", ["start", "running"])
+    async def test_stateful_action(
+        self,
+        factory: type[Steps],
+        where: str,
+        numpy_bool: type[bool_],
+        value: bool,
+        expected: Status,
+    ) -> None:
+        """on_start/on_running returning a numpy boolean gives SUCCESS/FAILURE."""
+        if where == "start":
+            node = factory(start=numpy_bool(value))
+        else:
+            node = factory(numpy_bool(value), running_ticks=0)
+        async with aiobt.Tree(node) as tree:
+            if where == "running":
+                assert await tree.tick_exactly_once() is RUNNING
+            assert await tree.tick_exactly_once() is expected
+
+    @NUMPY_BOOLS
+    @TRUTH
+    async def test_action(self, numpy_bool: type[bool_], value: bool, expected: Status) -> None:
+        """Action.run() returning a numpy boolean gives SUCCESS/FAILURE."""
+        node = Gated(numpy_bool(value))
+        node.gate.set()
+        async with aiobt.Tree(node) as tree:
+            assert await tree.tick_while_running() is expected
+
+    async def test_function_condition(self) -> None:
+        """@condition on a function returning a numpy boolean (the review's example)."""
+
+        @aiobt.condition
+        def near_goal(x: float) -> bool:
+            return bool_(abs(x) < 0.1)  # type: ignore[return-value]
+
+        assert await tick_alone(near_goal(x=0.05)) is SUCCESS
+        assert await tick_alone(near_goal(x=1.0)) is FAILURE
+
+    @pytest.mark.parametrize("factory", [Check, Do])
+    async def test_other_truthy_objects_are_rejected(self, factory: type[Check | Do]) -> None:
+        """Only numpy's booleans are special: another object with __bool__ is an error."""
+        with pytest.raises(aiobt.NodeStatusError, match=r"np\.True"):
+            await tick_alone(factory(NotNumpyBool(True)))
+
+
+class Probe(aiobt.DecoratorNode):
+    """Ticks its child and records (returned status, child's stored status) each time."""
+
+    def __init__(self, child: aiobt.Node) -> None:
+        super().__init__(child)
+        self.seen: list[tuple[Status, Status]] = []
+
+    async def tick(self) -> Status:
+        status = await self.child.execute_tick()
+        self.seen.append((status, self.child.status))
+        return SUCCESS if status is SKIPPED else status
+
+
+class TestSkipped:
+    """SKIPPED from user code is returned, never stored, and a Sequence steps over it."""
+
+    @pytest.mark.parametrize("factory", [Check, AsyncCheck])
+    async def test_condition(self, factory: type[Check]) -> None:
+        """check() returning SKIPPED: the tick returns SKIPPED, the condition stays IDLE."""
+        node = factory(SKIPPED, name="cond")
+        probe = Probe(node)
+        tree = aiobt.Tree(probe)
+        log = record(tree)
+        async with tree:
+            assert await tree.tick_exactly_once() is SUCCESS
+        assert probe.seen == [(SKIPPED, IDLE)]
+        assert [entry for entry in log if entry[0] == "cond"] == []
+
+    @pytest.mark.parametrize("factory", [Check, AsyncCheck])
+    async def test_condition_keeps_its_completed_status(self, factory: type[Check]) -> None:
+        """A condition that completed and then returns SKIPPED keeps its stored status."""
+        node = factory(True, name="cond")
+
+        class SkipSecond(aiobt.ControlNode):
+            seen: ClassVar[list[Status]] = []
+
+            async def tick(self) -> Status:
+                (child,) = self.children
+                await child.execute_tick()
+                node.result = SKIPPED
+                assert await child.execute_tick() is SKIPPED
+                self.seen.append(child.status)
+                await self.reset_children()
+                return SUCCESS
+
+        async with aiobt.Tree(SkipSecond(node)) as tree:
+            assert await tree.tick_exactly_once() is SUCCESS
+        assert SkipSecond.seen == [SUCCESS]
+
+    @pytest.mark.parametrize("factory", [Do, AsyncDo])
+    async def test_sync_action(self, factory: type[Do]) -> None:
+        """run() returning SKIPPED: after IDLE -> RUNNING the action goes back to IDLE."""
+        node = factory(SKIPPED, name="act")
+        probe = Probe(node)
+        tree = aiobt.Tree(probe)
+        log = record(tree)
+        async with tree:
+            assert await tree.tick_exactly_once() is SUCCESS
+        assert probe.seen == [(SKIPPED, IDLE)]
+        assert [entry for entry in log if entry[0] == "act"] == [
+            ("act", IDLE, RUNNING),
+            ("act", RUNNING, IDLE),
+        ]
+
+    @pytest.mark.parametrize("factory", [Steps, AsyncSteps])
+    async def test_stateful_on_start(self, factory: type[Steps]) -> None:
+        """on_start returning SKIPPED: the tick returns SKIPPED, the node stays IDLE."""
+        node = factory(start=SKIPPED)
+        probe = Probe(node)
+        tree = aiobt.Tree(probe)
+        log = record(tree)
+        async with tree:
+            assert await tree.tick_exactly_once() is SUCCESS
+            assert await tree.tick_exactly_once() is SUCCESS
+        assert probe.seen == [(SKIPPED, IDLE), (SKIPPED, IDLE)]
+        assert node.calls == ["start", "start"]  # still IDLE: on_start again
+        assert [entry for entry in log if entry[0] == node.name] == []
+
+    @pytest.mark.parametrize("factory", [Steps, AsyncSteps])
+    async def test_stateful_on_running(self, factory: type[Steps]) -> None:
+        """on_running returning SKIPPED: the node stays RUNNING and on_running is called again."""
+        node = factory(SKIPPED, running_ticks=0)
+        probe = Probe(node)
+        async with aiobt.Tree(probe) as tree:
+            assert await tree.tick_exactly_once() is RUNNING
+            assert await tree.tick_exactly_once() is SUCCESS
+            assert await tree.tick_exactly_once() is SUCCESS
+            assert node.status is RUNNING
+        assert probe.seen == [(RUNNING, RUNNING), (SKIPPED, RUNNING), (SKIPPED, RUNNING)]
+        assert node.calls == ["start", "running", "running", "halted"]  # halted on leaving
+
+    @pytest.mark.parametrize(
+        "leaf",
+        [
+            lambda: Check(SKIPPED, name="skipped"),
+            lambda: AsyncCheck(SKIPPED, name="skipped"),
+            lambda: Do(SKIPPED, name="skipped"),
+            lambda: AsyncDo(SKIPPED, name="skipped"),
+            lambda: Steps(start=SKIPPED),
+            lambda: AsyncSteps(start=SKIPPED),
+        ],
+        ids=["Check", "AsyncCheck", "Do", "AsyncDo", "Steps", "AsyncSteps"],
+    )
+    async def test_sequence_steps_over_it(self, leaf: Callable[[], aiobt.Node]) -> None:
+        """A Sequence goes on to the next child after a leaf that returned SKIPPED."""
+        before, skipped, after = Check(True, name="before"), leaf(), Check(False, name="after")
+        async with aiobt.Tree(aiobt.Sequence(before, skipped, after)) as tree:
+            assert await tree.tick_exactly_once() is FAILURE
+            after.result = True
+            assert await tree.tick_exactly_once() is SUCCESS
+        assert (before.calls, after.calls) == (2, 2)
+        assert skipped.status is IDLE
+
+    @pytest.mark.parametrize("result", [SKIPPED, RUNNING])
+    async def test_action_may_not_return_it(self, result: Status) -> None:
+        """An Action's run() returning SKIPPED or RUNNING is a NodeStatusError."""
+        node = Gated(result, name="act")
+        node.gate.set()
+        async with aiobt.Tree(aiobt.Sequence(node, Check(True), name="root")) as tree:
+            with pytest.raises(aiobt.NodeStatusError) as info:
+                await tree.tick_while_running()
+            assert node.status is IDLE
+            node.result = True
+            assert await tree.tick_while_running() is SUCCESS  # it can run again
+        assert info.value.node_path == "root/act"
+        assert "run()" in str(info.value)
+        assert repr(result) in str(info.value)
+        assert node.runs == 2
+
+
+class TestDefinitionErrors:
+    """Mistakes in defining node types are caught when the type is defined."""
+
+    @pytest.mark.parametrize("decorator", [aiobt.action, aiobt.condition])
+    @pytest.mark.parametrize("is_async", [False, True])
+    def test_parameter_called_name(self, decorator: Callable[..., Any], is_async: bool) -> None:
+        """A function with a parameter called ``name`` is a TreeDefinitionError (it is reserved)."""
+
+        def greet(name: str) -> bool:
+            return bool(name)
+
+        async def agreet(name: str) -> bool:
+            return bool(name)
+
+        with pytest.raises(aiobt.TreeDefinitionError, match="'name'"):
+            decorator(agreet if is_async else greet)
+
+    @pytest.mark.parametrize("decorator", [aiobt.action, aiobt.condition])
+    @pytest.mark.parametrize("kind", ["partial", "callable object"])
+    def test_unnamed_callables(self, decorator: Callable[..., Any], kind: str) -> None:
+        """A functools.partial or a callable object without __name__ is a TreeDefinitionError."""
+
+        async def move(speed: float, goal: str) -> bool:
+            return speed > 0 and bool(goal)
+
+        class Mover:
+            def __call__(self, goal: str) -> bool:
+                return bool(goal)
+
+        fn: Any = functools.partial(move, 1.0) if kind == "partial" else Mover()
+        assert not hasattr(fn, "__name__")
+        with pytest.raises(aiobt.TreeDefinitionError, match="named function"):
+            decorator(fn)
+
+    async def test_sync_wrapper_around_async_def_is_an_action(self) -> None:
+        """A functools.wraps sync wrapper of an async def gives an Action, which does not block."""
+        gate = anyio.Event()
+        calls: list[str] = []
+
+        def logged(fn: Callable[..., Any]) -> Callable[..., Any]:
+            @functools.wraps(fn)
+            def wrapper(*args: Any, **kwargs: Any) -> Any:
+                calls.append(fn.__name__)
+                return fn(*args, **kwargs)
+
+            return wrapper
+
+        @aiobt.action
+        @logged
+        async def drive() -> bool:
+            await gate.wait()
+            return True
+
+        assert issubclass(drive, aiobt.Action)
+        assert drive.node_id == "drive"
+        async with aiobt.Tree(aiobt.Sequence(drive())) as tree:
+            with anyio.fail_after(5):  # as a SyncAction the tick would wait for the gate
+                assert await tree.tick_exactly_once() is RUNNING
+            await anyio.wait_all_tasks_blocked()
+            assert calls == ["drive"]  # started as a task, waiting for the gate
+            gate.set()
+            assert await tree.tick_while_running() is SUCCESS
+
+    @pytest.mark.parametrize("is_async", [False, True])
+    async def test_positional_arguments(self, is_async: bool) -> None:
+        """Function-form nodes take positional arguments too: ``say("hi")``."""
+        heard: list[str] = []
+
+        async def say_async(message: str, times: int = 1) -> None:
+            await anyio.lowlevel.checkpoint()
+            heard.extend([message] * times)
+
+        def say_sync(message: str, times: int = 1) -> None:
+            heard.extend([message] * times)
+
+        say_async.__name__ = say_sync.__name__ = "say"
+        say = aiobt.action(say_async if is_async else say_sync)
+        first, second = say("hi"), say("bye", 2, name="farewell")
+        assert (first.name, second.name) == ("say", "farewell")
+        async with aiobt.Tree(aiobt.Sequence(first, second)) as tree:
+            assert await tree.tick_while_running() is SUCCESS
+        assert heard == ["hi", "bye", "bye"]
+
+    async def test_positional_arguments_are_checked(self) -> None:
+        """Too many positional arguments is a TreeDefinitionError naming the node type."""
+
+        @aiobt.condition
+        def ready(flag: bool) -> bool:
+            return flag
+
+        assert await tick_alone(ready(True)) is SUCCESS
+        with pytest.raises(aiobt.TreeDefinitionError, match="'ready'"):
+            ready(True, False)
+
+    def test_action_with_plain_def_run(self) -> None:
+        """An Action subclass whose run() is a plain def is rejected when the class is created."""
+        with pytest.raises(aiobt.TreeDefinitionError, match="async def") as info:
+
+            class Oops(aiobt.Action):
+                def run(self) -> bool:  # type: ignore[override]
+                    return True
+
+        assert "Oops.run()" in str(info.value)
+        assert "SyncAction" in str(info.value)
+
+    def test_action_with_async_run_is_accepted(self) -> None:
+        """Action subclasses with an async def run(), or inheriting one, are fine."""
+
+        class Fine(aiobt.Action):
+            async def run(self) -> bool:
+                return True
+
+        class Child(Fine):
+            pass
+
+        assert issubclass(Child, aiobt.Action)

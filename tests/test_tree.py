@@ -177,7 +177,7 @@ class TestEventDriven:
     """The wake-up signal: no polling, wake(), wake_from_thread(), max_sleep."""
 
     async def test_idle_tree_does_not_tick(self) -> None:
-        """A one-second action costs at most two root ticks (start, result)."""
+        """A one-second action costs exactly two root ticks: the start and the collecting tick."""
 
         class Slow(aiobt.Action):
             async def run(self) -> None:
@@ -185,7 +185,7 @@ class TestEventDriven:
 
         async with aiobt.Tree(Slow()) as tree:
             assert await tree.tick_while_running() is SUCCESS
-        assert tree.root_ticks <= 2
+        assert tree.root_ticks == 2
 
     async def test_unwoken_change_is_not_seen(self) -> None:
         """Without a wake-up, a sleeping tree does not notice a condition that flipped."""

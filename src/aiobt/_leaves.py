@@ -396,6 +396,15 @@ class Action(LeafNode):
                 if tree is not None:
                     tree.wake()
 
+    def _stop_waiting(self) -> None:
+        # The halt was cancelled: nobody waits any more.  If the task is still cleaning
+        # up it wakes the tree when it ends; if it already ended (asyncio may cancel the
+        # halt right after the task set the event), wake the tree now.  Either way the
+        # next tick finishes the halt.
+        self._done = None
+        if not self._task_alive and self._tree is not None:
+            self._tree.wake()
+
     async def halt(self) -> None:
         """Cancel the running task, wait until its cleanup has finished, go IDLE."""
         if self._task_alive:
@@ -408,8 +417,7 @@ class Action(LeafNode):
             try:
                 await done.wait()
             except BaseException:
-                if self._task_alive:
-                    self._done = None  # nobody waits any more: the task wakes the tree
+                self._stop_waiting()
                 raise
         outcome = self._outcome
         self._outcome = _PENDING

@@ -1,0 +1,799 @@
+"""Regression tests for the defects a code review found (and that are now fixed).
+
+* Tree.halt() against ticks requested by other tasks: one halt at a time, ticks wait for
+  it, an Action is never restarted underneath a halt, and a halt cancelled half-way
+  leaves neither a second run nor an Action RUNNING forever.
+* Cancellations that do not come from aiobt (asyncio: a future cancelled by someone
+  else) become NodeErrors; genuine cancellations still propagate.
+* An interrupted halt of a Sequence/Fallback keeps its place.
+* A tick() from a mixin or a direct subclass of a built-in control is honoured.
+* aiobt.Result and aiobt.Observer are real objects at runtime (typing.get_type_hints).
+* The yielding controls do not yield (and need no Tree) when ticked outside a tree.
+
+Every test synchronises with events and ``anyio.wait_all_tasks_blocked()``, never with
+sleeps, and is bounded by ``anyio.fail_after`` where a regression would hang.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import contextlib
+import math
+import typing
+from collections.abc import AsyncIterator, Callable
+
+import anyio
+import anyio.lowlevel
+import pytest
+
+import aiobt
+from aiobt import Status
+
+IDLE, RUNNING, SUCCESS, FAILURE = Status.IDLE, Status.RUNNING, Status.SUCCESS, Status.FAILURE
+SKIPPED = Status.SKIPPED
+
+ASYNCIO_ONLY = pytest.mark.parametrize("anyio_backend", ["asyncio"])
+
+
+def task_count() -> int:
+    """The number of tasks alive right now."""
+    return len(anyio.get_running_tasks())
+
+
+class Drive(aiobt.Action):
+    """An Action whose first *forever_runs* runs await forever; later runs return True.
+
+    Its ``finally`` waits (shielded) for *cleanup_gate*, like a robot stopping its
+    motors.  It counts its runs and how many of them are in progress at once.
+    """
+
+    def __init__(
+        self,
+        *,
+        name: str | None = None,
+        cleanup_gate: anyio.Event | None = None,
+        forever_runs: int = 1,
+    ) -> None:
+        super().__init__(name=name)
+        self.cleanup_gate = cleanup_gate
+        self.forever_runs = forever_runs
+        self.started = anyio.Event()
+        self.runs = 0
+        self.active = 0
+        self.max_active = 0
+        self.log: list[str] = []
+
+    async def run(self) -> bool:
+        self.runs += 1
+        self.active += 1
+        self.max_active = max(self.max_active, self.active)
+        run = self.runs
+        self.log.append(f"start {run}")
+        try:
+            if run > self.forever_runs:
+                await anyio.lowlevel.checkpoint()
+                return True
+            self.started.set()
+            await anyio.sleep_forever()
+            raise AssertionError("unreachable")
+        except anyio.get_cancelled_exc_class():
+            self.log.append(f"cancelled {run}")
+            raise
+        finally:
+            if self.cleanup_gate is not None:
+                with anyio.CancelScope(shield=True):
+                    await self.cleanup_gate.wait()
+            self.active -= 1
+            self.log.append(f"finally {run}")
+
+
+class Counter(aiobt.SyncAction):
+    """A sync action returning *result*; counts its runs."""
+
+    def __init__(self, result: bool = True, *, name: str | None = None) -> None:
+        super().__init__(name=name)
+        self.result = result
+        self.calls = 0
+
+    def run(self) -> bool:
+        self.calls += 1
+        return self.result
+
+
+class Flag(aiobt.Condition):
+    """A condition returning ``value``; counts its checks."""
+
+    def __init__(self, value: bool = True, *, name: str | None = None) -> None:
+        super().__init__(name=name)
+        self.value = value
+        self.checks = 0
+
+    def check(self) -> bool:
+        self.checks += 1
+        return self.value
+
+
+@contextlib.asynccontextmanager
+async def entered(tree: aiobt.Tree, gate: anyio.Event) -> AsyncIterator[aiobt.Tree]:
+    """``async with tree``, opening *gate* before leaving it.
+
+    A failed assertion then surfaces as a failure instead of hanging the test in the
+    (shielded) halt that waits for a cleanup stuck on the gate.
+    """
+    async with tree:
+        try:
+            yield tree
+        finally:
+            gate.set()
+
+
+async def halt_cancelled_halfway(tree: aiobt.Tree) -> None:
+    """Call tree.halt() and cancel it once every task is blocked (in an Action's cleanup)."""
+    returned = False
+    with anyio.CancelScope() as scope:
+        async with anyio.create_task_group() as tg:
+
+            async def cancel_when_blocked() -> None:
+                await anyio.wait_all_tasks_blocked()
+                scope.cancel()
+
+            tg.start_soon(cancel_when_blocked)
+            await tree.halt()
+            returned = True
+    assert scope.cancelled_caught
+    assert not returned, "halt() returned although the action's cleanup was still running"
+
+
+# -- 1. Tree.halt() against concurrent ticks ---------------------------------------------
+
+
+@pytest.mark.anyio
+class TestHaltAgainstConcurrentTicks:
+    """A halt in progress keeps every tick out until it has finished."""
+
+    @pytest.mark.parametrize("method", ["tick_exactly_once", "tick_once", "tick_while_running"])
+    async def test_tick_requested_during_halt_waits_for_it(self, method: str) -> None:
+        """A tick requested while halt() waits for a cleanup runs after the halt, not during it."""
+        baseline = task_count()
+        gate = anyio.Event()
+        action = Drive(name="drive", cleanup_gate=gate)
+        tree = aiobt.Tree(aiobt.Sequence(action, name="root"))
+        results: list[Status] = []
+        after_halt: list[tuple[list[Status], int]] = []
+        with anyio.fail_after(5):
+            async with entered(tree, gate):
+                assert await tree.tick_exactly_once() is RUNNING
+                await action.started.wait()
+                async with anyio.create_task_group() as tg:
+
+                    async def halt() -> None:
+                        await tree.halt()
+                        # Nothing can run between halt() returning and this line.
+                        after_halt.append(([node.status for node in tree.nodes], action.active))
+
+                    async def tick() -> None:
+                        results.append(await getattr(tree, method)())
+
+                    tg.start_soon(halt)
+                    await anyio.wait_all_tasks_blocked()  # halt() waits for the cleanup
+                    tg.start_soon(tick)
+                    await anyio.wait_all_tasks_blocked()
+                    assert results == []  # the tick waits for the halt
+                    assert after_halt == []
+                    assert tree.root_ticks == 1  # the root was not ticked under the halt
+                    assert action.runs == 1  # the action was not restarted under the halt
+                    assert action.status is RUNNING
+                    gate.set()
+                assert after_halt == [([IDLE, IDLE], 0)]
+                assert results == [SUCCESS if method == "tick_while_running" else RUNNING]
+                await anyio.wait_all_tasks_blocked()
+                assert action.runs == 2  # the tick after the halt started it afresh
+                assert action.max_active == 1
+                assert action.log == ["start 1", "cancelled 1", "finally 1", "start 2", "finally 2"]
+        assert task_count() == baseline
+        assert all(node.status is IDLE for node in tree.nodes)
+
+    async def test_driver_loop_woken_during_halt_does_not_restart_the_action(self) -> None:
+        """A driver loop woken during halt() returns IDLE and restarts the action only after it."""
+        baseline = task_count()
+        gate = anyio.Event()
+        action = Drive(name="drive", cleanup_gate=gate, forever_runs=2)
+        tree = aiobt.Tree(aiobt.Sequence(action, name="root"))
+        results: list[Status] = []
+        after_halt: list[tuple[list[Status], int, int]] = []
+        with anyio.fail_after(5):
+            async with entered(tree, gate), anyio.create_task_group() as tg:
+
+                async def driver() -> None:
+                    while True:
+                        results.append(await tree.tick_while_running())
+
+                async def halt() -> None:
+                    await tree.halt()
+                    after_halt.append(
+                        ([node.status for node in tree.nodes], action.active, action.runs)
+                    )
+
+                tg.start_soon(driver)
+                await action.started.wait()
+                await anyio.wait_all_tasks_blocked()
+                tg.start_soon(halt)
+                await anyio.wait_all_tasks_blocked()  # halt() waits for the cleanup
+                tree.wake()  # the sleeping driver wakes up in the middle of the halt
+                await anyio.wait_all_tasks_blocked()
+                assert results == [IDLE]  # its tick_while_running saw the halt
+                assert tree.root_ticks == 1  # and the next one waits for the halt
+                assert action.runs == 1
+                assert after_halt == []
+                gate.set()
+                await anyio.wait_all_tasks_blocked()
+                assert after_halt == [([IDLE, IDLE], 0, 1)]
+                assert action.runs == 2  # restarted by the driver, after the halt
+                assert action.status is RUNNING
+                assert action.max_active == 1
+                tg.cancel_scope.cancel()
+        assert task_count() == baseline
+        assert action.max_active == 1
+        assert action.log[-2:] == ["cancelled 2", "finally 2"]
+
+    async def test_one_halt_at_a_time(self) -> None:
+        """A second halt() waits until the first has finished before it halts any node."""
+        log: list[str] = []
+
+        class LoggedSequence(aiobt.Sequence):
+            async def halt(self) -> None:
+                log.append("enter")
+                await super().halt()
+                log.append("exit")
+
+        gate = anyio.Event()
+        action = Drive(cleanup_gate=gate)
+        tree = aiobt.Tree(LoggedSequence(action))
+        returned: list[int] = []
+        with anyio.fail_after(5):
+            async with entered(tree, gate):
+                assert await tree.tick_exactly_once() is RUNNING
+                await action.started.wait()
+                async with anyio.create_task_group() as tg:
+                    for index in range(2):
+
+                        async def halt(index: int = index) -> None:
+                            await tree.halt()
+                            returned.append(index)
+
+                        tg.start_soon(halt)
+                    await anyio.wait_all_tasks_blocked()
+                    assert log == ["enter"]  # only one halt is inside the tree
+                    assert returned == []
+                    gate.set()
+                assert sorted(returned) == [0, 1]
+        # Each Tree.halt() halts the root twice (root first, then every node once more);
+        # two halts never overlap: enter/exit strictly alternate.
+        assert log == ["enter", "exit"] * len(log[::2])
+        assert len(log) >= 8
+        assert action.log.count("finally 1") == 1
+
+    async def test_halt_cancelled_halfway_does_not_restart_the_action(self) -> None:
+        """After a cancelled halt the action is not restarted while its old task is alive."""
+        baseline = task_count()
+        gate = anyio.Event()
+        action = Drive(name="drive", cleanup_gate=gate)
+        tree = aiobt.Tree(aiobt.Sequence(action, name="root"))
+        with anyio.fail_after(5):
+            async with entered(tree, gate):
+                assert await tree.tick_exactly_once() is RUNNING
+                await action.started.wait()
+                await halt_cancelled_halfway(tree)
+                assert action.status is RUNNING  # the cleanup is still going
+                assert action.active == 1
+                for _ in range(3):
+                    assert await tree.tick_exactly_once() is RUNNING
+                    await anyio.wait_all_tasks_blocked()
+                assert action.runs == 1  # not restarted underneath its old task
+                assert action.max_active == 1
+                gate.set()
+                await anyio.wait_all_tasks_blocked()
+                assert action.active == 0
+                assert await tree.tick_exactly_once() is RUNNING  # started afresh
+                assert await tree.tick_while_running() is SUCCESS
+                assert action.runs == 2
+                assert action.max_active == 1
+        assert task_count() == baseline
+
+    async def test_end_of_an_abandoned_cleanup_wakes_the_tree(self) -> None:
+        """When the old task of a cancelled halt ends, a sleeping tree wakes and restarts it."""
+        baseline = task_count()
+        gate = anyio.Event()
+        action = Drive(name="drive", cleanup_gate=gate)
+        tree = aiobt.Tree(aiobt.Sequence(action, name="root"))
+        results: list[Status] = []
+        with anyio.fail_after(5):
+            async with entered(tree, gate):
+                assert await tree.tick_exactly_once() is RUNNING
+                await action.started.wait()
+                await halt_cancelled_halfway(tree)
+                async with anyio.create_task_group() as tg:
+
+                    async def drive() -> None:
+                        results.append(await tree.tick_while_running())
+
+                    tg.start_soon(drive)
+                    await anyio.wait_all_tasks_blocked()
+                    assert results == []  # sleeping: the action is still RUNNING
+                    ticks = tree.root_ticks
+                    assert action.runs == 1
+                    gate.set()  # the old task ends; nobody waits for it any more
+                assert results == [SUCCESS]  # woken, restarted, and the new run succeeded
+                assert tree.root_ticks > ticks
+                assert action.runs == 2
+                assert action.max_active == 1
+                assert action.log == [
+                    "start 1",
+                    "cancelled 1",
+                    "finally 1",
+                    "start 2",
+                    "finally 2",
+                ]
+        assert task_count() == baseline
+
+    @ASYNCIO_ONLY
+    async def test_halt_cancelled_natively_as_the_cleanup_ends(self) -> None:
+        """A halt cancelled by asyncio as the cleanup ends does not leave the action RUNNING."""
+        # asyncio.timeout / wait_for / Task.cancel() cancel the halting task in the very
+        # loop iteration in which the action's task ends (and sets the event halt() waits
+        # for): the wait raises CancelledError although the cleanup is over.
+        baseline = task_count()
+        halting: list[asyncio.Task[None]] = []
+
+        class CancelsItsHalt(Drive):
+            async def run(self) -> bool:
+                try:
+                    return await super().run()
+                finally:
+                    if self.runs == 1:  # the last step of the first cleanup
+                        asyncio.get_running_loop().call_soon(halting[0].cancel)
+
+        action = CancelsItsHalt(name="drive")
+        tree = aiobt.Tree(aiobt.Sequence(action, name="root"))
+        statuses: list[Status] = []
+        with anyio.fail_after(5):
+            async with tree:
+                assert await tree.tick_exactly_once() is RUNNING
+                await action.started.wait()
+                halting.append(asyncio.ensure_future(tree.halt()))
+                with contextlib.suppress(asyncio.CancelledError):
+                    await halting[0]
+                assert halting[0].cancelled()
+                assert action.active == 0  # the old run is over
+                for _ in range(3):
+                    statuses.append(await tree.tick_exactly_once())
+                    await anyio.wait_all_tasks_blocked()
+                    if statuses[-1] is not RUNNING:
+                        break
+                assert statuses == [RUNNING, SUCCESS], (
+                    f"ticks returned {statuses}; runs={action.runs}, the action stays "
+                    "RUNNING without a task"
+                )
+                assert action.runs == 2
+                assert action.max_active == 1
+        assert task_count() == baseline
+
+    async def test_halt_after_a_cancelled_halt_waits_for_the_same_cleanup(self) -> None:
+        """A new halt() after a cancelled one waits for the old cleanup, then leaves all IDLE."""
+        baseline = task_count()
+        gate = anyio.Event()
+        action = Drive(name="drive", cleanup_gate=gate)
+        tree = aiobt.Tree(aiobt.Sequence(action, name="root"))
+        done: list[bool] = []
+        with anyio.fail_after(5):
+            async with entered(tree, gate):
+                assert await tree.tick_exactly_once() is RUNNING
+                await action.started.wait()
+                await halt_cancelled_halfway(tree)
+                async with anyio.create_task_group() as tg:
+
+                    async def halt() -> None:
+                        await tree.halt()
+                        done.append(action.active == 0)
+
+                    tg.start_soon(halt)
+                    await anyio.wait_all_tasks_blocked()
+                    assert done == []
+                    gate.set()
+                assert done == [True]
+                assert all(node.status is IDLE for node in tree.nodes)
+                assert action.log == ["start 1", "cancelled 1", "finally 1"]
+        assert task_count() == baseline
+
+
+# -- 2. Cancellations that aiobt did not cause ------------------------------------------
+
+
+@pytest.mark.anyio
+class TestForeignCancellation:
+    """A CancelledError that is neither a halt nor the caller's cancellation is a node error."""
+
+    @staticmethod
+    def awaitable_cancelled_by_someone_else(
+        kind: str,
+    ) -> tuple[asyncio.Future[bool], Callable[[], object]]:
+        """An asyncio future (or task) for run() to await, and how a third party cancels it."""
+        loop = asyncio.get_running_loop()
+        if kind == "future":
+            future: asyncio.Future[bool] = loop.create_future()
+            return future, future.cancel
+        task = loop.create_task(asyncio.sleep(3600, result=True))
+        return task, task.cancel
+
+    @ASYNCIO_ONLY
+    @pytest.mark.parametrize("kind", ["future", "task"])
+    async def test_is_a_node_error_naming_the_node(self, kind: str) -> None:
+        """run() awaiting a future cancelled elsewhere: a NodeError caused by the CancelledError."""
+        baseline = task_count()
+        awaited, cancel = self.awaitable_cancelled_by_someone_else(kind)
+
+        class WaitGoal(aiobt.Action):
+            async def run(self) -> bool:
+                return await awaited
+
+        node = WaitGoal(name="goal")
+        tree = aiobt.Tree(aiobt.Sequence(node, name="root"))
+        with anyio.fail_after(5), anyio.move_on_after(math.inf) as caller_scope:
+            async with tree:
+                assert await tree.tick_exactly_once() is RUNNING
+                await anyio.wait_all_tasks_blocked()
+                cancel()  # e.g. a client library preempting the goal
+                with pytest.raises(aiobt.NodeError) as info:
+                    await tree.tick_while_running()  # woken by the end of the task
+                error = info.value
+                assert error.node_path == "root/goal"
+                assert error.node_id == "WaitGoal"
+                assert "'root/goal'" in str(error)
+                assert "CancelledError" in str(error)
+                assert isinstance(error.__cause__, asyncio.CancelledError)
+                assert node.status is IDLE
+                assert task_count() == baseline
+            await anyio.lowlevel.checkpoint()  # the caller's task is not being cancelled
+        assert not caller_scope.cancelled_caught
+        current = asyncio.current_task()
+        assert current is not None
+        assert current.cancelling() == 0
+
+    @ASYNCIO_ONLY
+    async def test_does_not_escape_async_with_as_a_cancellation(self) -> None:
+        """The NodeError leaves ``async with tree`` as itself; the caller's scope is untouched."""
+        baseline = task_count()
+        future: asyncio.Future[bool] = asyncio.get_running_loop().create_future()
+
+        class WaitGoal(aiobt.Action):
+            async def run(self) -> bool:
+                return await future
+
+        tree = aiobt.Tree(aiobt.Sequence(WaitGoal(name="goal"), name="root"))
+
+        async def use() -> None:
+            async with tree:
+                assert await tree.tick_exactly_once() is RUNNING
+                await anyio.wait_all_tasks_blocked()
+                future.cancel()
+                await tree.tick_while_running()
+
+        still_running_after_the_block = False
+        with anyio.fail_after(5), anyio.move_on_after(math.inf) as caller_scope:
+            with pytest.raises(aiobt.NodeError) as info:
+                await use()
+            await anyio.lowlevel.checkpoint()
+            still_running_after_the_block = True
+        assert type(info.value) is aiobt.NodeError
+        assert info.value.node_path == "root/goal"
+        assert isinstance(info.value.__cause__, asyncio.CancelledError)
+        assert still_running_after_the_block
+        assert not caller_scope.cancelled_caught
+        assert not tree.running
+        assert task_count() == baseline
+
+    @ASYNCIO_ONLY
+    async def test_the_node_can_run_again(self) -> None:
+        """After the NodeError the node is IDLE and the next tick starts it afresh."""
+        futures: list[asyncio.Future[bool]] = []
+
+        class WaitGoal(aiobt.Action):
+            async def run(self) -> bool:
+                futures.append(asyncio.get_running_loop().create_future())
+                return await futures[-1]
+
+        with anyio.fail_after(5):
+            async with aiobt.Tree(WaitGoal()) as tree:
+                assert await tree.tick_exactly_once() is RUNNING
+                await anyio.wait_all_tasks_blocked()
+                futures[0].cancel()
+                with pytest.raises(aiobt.NodeError):
+                    await tree.tick_while_running()
+                assert await tree.tick_exactly_once() is RUNNING
+                await anyio.wait_all_tasks_blocked()
+                futures[1].set_result(False)
+                assert await tree.tick_while_running() is FAILURE
+        assert len(futures) == 2
+
+    async def test_outer_cancellation_still_propagates(self) -> None:
+        """The caller's move_on_after expiring around the tree cancels; it is not a NodeError."""
+        baseline = task_count()
+        action = Drive(name="drive")
+        tree = aiobt.Tree(aiobt.Sequence(action, name="root"))
+        returned: list[Status] = []
+        with anyio.fail_after(5):
+            with anyio.move_on_after(math.inf) as caller_scope:
+                async with tree, anyio.create_task_group() as tg:
+
+                    async def expire_when_running() -> None:
+                        await action.started.wait()
+                        await anyio.wait_all_tasks_blocked()
+                        caller_scope.deadline = -math.inf  # the deadline passes now
+
+                    tg.start_soon(expire_when_running)
+                    returned.append(await tree.tick_while_running())
+            assert caller_scope.cancelled_caught
+        assert returned == []
+        assert action.log == ["start 1", "cancelled 1", "finally 1"]
+        assert all(node.status is IDLE for node in tree.nodes)
+        assert not tree.running
+        assert task_count() == baseline
+
+    @ASYNCIO_ONLY
+    async def test_outer_cancellation_of_a_native_await_still_propagates(self) -> None:
+        """The caller's scope cancelling a run() that awaits an asyncio future is a cancellation."""
+        baseline = task_count()
+        future: asyncio.Future[bool] = asyncio.get_running_loop().create_future()
+        started = anyio.Event()
+
+        class WaitGoal(aiobt.Action):
+            async def run(self) -> bool:
+                started.set()
+                return await future
+
+        tree = aiobt.Tree(WaitGoal())
+        with anyio.fail_after(5):
+            with anyio.move_on_after(math.inf) as caller_scope:
+                async with tree:
+                    assert await tree.tick_exactly_once() is RUNNING
+                    await started.wait()
+                    caller_scope.cancel()
+                    await tree.tick_while_running()
+            assert caller_scope.cancelled_caught
+        assert future.cancelled()
+        assert tree.root.status is IDLE
+        assert task_count() == baseline
+
+
+# -- 3. An interrupted halt keeps the control's place ----------------------------------
+
+
+@pytest.mark.anyio
+@pytest.mark.parametrize(
+    ("control", "first"),
+    [
+        (aiobt.Sequence, True),
+        (aiobt.AsyncSequence, True),
+        (aiobt.Fallback, False),
+        (aiobt.AsyncFallback, False),
+    ],
+)
+async def test_interrupted_halt_keeps_the_running_child(
+    control: type[aiobt.ControlNode], first: bool
+) -> None:
+    """A halt cancelled while the running child cleans up leaves the control at that child."""
+    baseline = task_count()
+    gate = anyio.Event()
+    prepare = Counter(first, name="prepare")
+    drive = Drive(name="drive", cleanup_gate=gate)
+    node = control(prepare, drive, name="root")
+    with anyio.fail_after(5):
+        async with entered(aiobt.Tree(node), gate) as tree:
+            assert await tree.tick_once() is RUNNING
+            await drive.started.wait()
+            assert prepare.calls == 1
+            await halt_cancelled_halfway(tree)
+            assert node.status is RUNNING
+            assert drive.status is RUNNING
+            assert prepare.status is IDLE  # reset by the halt before it reached the drive
+            assert await tree.tick_exactly_once() is RUNNING
+            assert prepare.calls == 1  # the earlier child is not re-run
+            assert drive.runs == 1
+            gate.set()
+            assert await tree.tick_while_running() is SUCCESS  # the drive restarted, then won
+            assert prepare.calls == 1
+            assert drive.runs == 2
+            assert drive.max_active == 1
+    assert task_count() == baseline
+
+
+# -- 4. Mixins and subclasses overriding tick() ----------------------------------------
+
+
+class CountingMixin:
+    """A mixin whose tick() counts and defers to the next class in the MRO."""
+
+    overridden_ticks = 0
+
+    async def tick(self) -> Status:
+        self.overridden_ticks += 1
+        result: Status = await super().tick()  # type: ignore[misc]
+        return result
+
+
+class CountingSequence(CountingMixin, aiobt.Sequence):
+    """A Sequence with the counting mixin."""
+
+
+class CountingCondition(CountingMixin, aiobt.Condition):
+    """A Condition with the counting mixin; returns ``value``."""
+
+    def __init__(self, value: bool) -> None:
+        super().__init__()
+        self.value = value
+
+    def check(self) -> bool:
+        return self.value
+
+
+class OverridingSequence(aiobt.Sequence):
+    """A direct subclass of Sequence overriding tick()."""
+
+    overridden_ticks = 0
+
+    async def tick(self) -> Status:
+        self.overridden_ticks += 1
+        return await super().tick()
+
+
+class Steps(aiobt.StatefulAction):
+    """RUNNING from on_start, then ``result`` from on_running."""
+
+    def __init__(self, result: Status = SUCCESS) -> None:
+        super().__init__()
+        self.result = result
+
+    def on_start(self) -> Status:
+        return RUNNING
+
+    def on_running(self) -> Status:
+        return self.result
+
+
+@pytest.mark.anyio
+class TestTickOverrides:
+    """A tick() defined by a mixin or a subclass runs, and its result is stored."""
+
+    @pytest.mark.parametrize("control", [CountingSequence, OverridingSequence])
+    async def test_control_tick_runs_and_result_is_stored(
+        self, control: type[aiobt.Sequence]
+    ) -> None:
+        """The overriding tick() runs on every tick; its status is the stored one."""
+        node = control(Flag(True), Steps(SUCCESS), name="seq")
+        tree = aiobt.Tree(node)
+        log: list[tuple[str, Status, Status]] = []
+        tree.add_observer(lambda n, prev, new: log.append((n.name, prev, new)))
+        seen: list[Status] = []
+        async with tree:
+            status = await tree.tick_exactly_once()
+            seen.append(node.status)
+            assert status is RUNNING
+            status = await tree.tick_exactly_once()
+            assert status is SUCCESS
+        assert node.overridden_ticks == 2  # type: ignore[attr-defined]
+        assert seen == [RUNNING]
+        assert [entry for entry in log if entry[0] == "seq"] == [
+            ("seq", IDLE, RUNNING),
+            ("seq", RUNNING, SUCCESS),
+            ("seq", SUCCESS, IDLE),  # the tree resets the root
+        ]
+
+    async def test_mixin_on_a_leaf(self) -> None:
+        """A mixin tick() on a Condition runs and the condition's result is stored."""
+        leaf = CountingCondition(False)
+        stored: list[Status] = []
+
+        class Peek(aiobt.DecoratorNode):
+            async def tick(self) -> Status:
+                status = await self.child.execute_tick()
+                stored.append(self.child.status)
+                return status
+
+        async with aiobt.Tree(Peek(leaf)) as tree:
+            assert await tree.tick_exactly_once() is FAILURE
+            leaf.value = True
+            assert await tree.tick_exactly_once() is SUCCESS
+        assert leaf.overridden_ticks == 2
+        assert stored == [FAILURE, SUCCESS]
+
+    async def test_mixin_result_is_what_is_stored(self) -> None:
+        """A mixin that changes the result gets its own result stored, not the base's."""
+
+        class InvertingMixin:
+            async def tick(self) -> Status:
+                result: Status = await super().tick()  # type: ignore[misc]
+                return FAILURE if result is SUCCESS else result
+
+        class Inverted(InvertingMixin, aiobt.Sequence):
+            pass
+
+        node = Inverted(Flag(True))
+        stored: list[Status] = []
+
+        class Peek(aiobt.DecoratorNode):
+            async def tick(self) -> Status:
+                status = await self.child.execute_tick()
+                stored.append(self.child.status)
+                return status
+
+        async with aiobt.Tree(Peek(node)) as tree:
+            assert await tree.tick_exactly_once() is FAILURE
+        assert stored == [FAILURE]
+
+
+# -- 5. Type aliases at runtime ---------------------------------------------------------
+
+
+class AnnotatedAction(aiobt.SyncAction):
+    """A user action annotated with aiobt.Result."""
+
+    def run(self) -> aiobt.Result:
+        return True
+
+
+def watch(observer: aiobt.Observer) -> aiobt.Result:
+    """A user function annotated with aiobt.Observer and aiobt.Result."""
+    return None
+
+
+class TestRuntimeTypeAliases:
+    """aiobt.Result and aiobt.Observer are real type objects, not strings."""
+
+    def test_get_type_hints_on_user_code(self) -> None:
+        """typing.get_type_hints resolves annotations that use aiobt.Result and aiobt.Observer."""
+        assert typing.get_type_hints(AnnotatedAction.run) == {"return": aiobt.Result}
+        assert typing.get_type_hints(watch) == {
+            "observer": aiobt.Observer,
+            "return": aiobt.Result,
+        }
+
+    def test_aliases_are_usable_objects(self) -> None:
+        """The aliases are unions/callables that can be inspected and combined."""
+        aliases: tuple[object, ...] = (aiobt.Result, aiobt.Observer)
+        assert not any(isinstance(alias, str) for alias in aliases)  # not quoted aliases
+        assert set(typing.get_args(aiobt.Result)) == {Status, bool, type(None)}
+        arguments, returned = typing.get_args(aiobt.Observer)
+        assert arguments == [aiobt.Node, Status, Status]
+        assert returned in (None, type(None))
+        assert set(typing.get_args(aiobt.Result | int)) == {Status, bool, type(None), int}
+
+
+# -- 8. No yield outside a tree ---------------------------------------------------------
+
+
+@pytest.mark.anyio
+@pytest.mark.parametrize(
+    ("control", "plain", "values"),
+    [
+        (aiobt.AsyncSequence, aiobt.Sequence, (True, True, True)),
+        (aiobt.AsyncSequence, aiobt.Sequence, (True, False, True)),
+        (aiobt.SequenceWithMemory, aiobt.Sequence, (True, True, True)),
+        (aiobt.SequenceWithMemory, aiobt.Sequence, (True, True, False)),
+        (aiobt.AsyncFallback, aiobt.Fallback, (False, False, False)),
+        (aiobt.AsyncFallback, aiobt.Fallback, (False, False, True)),
+    ],
+)
+async def test_no_yield_outside_a_tree(
+    control: type[aiobt.ControlNode],
+    plain: type[aiobt.ControlNode],
+    values: tuple[bool, ...],
+) -> None:
+    """Ticked without a Tree, a yielding control completes in one tick like its plain twin."""
+    outcomes = []
+    for kind in (control, plain):
+        children = [Flag(value) for value in values]
+        node = kind(*children)
+        status = await node.execute_tick()  # no Tree: no wake-up signal to emit
+        outcomes.append((status, [child.checks for child in children]))
+    assert outcomes[0] == outcomes[1]
+    assert outcomes[0][0] in (SUCCESS, FAILURE)
