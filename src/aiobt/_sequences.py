@@ -21,13 +21,14 @@ reactive ancestors re-check their conditions between children.
 
 from __future__ import annotations
 
-from ._node import ControlNode, Node, _halt_and_reset
+from ._node import ControlNode, Node
+from ._ordered import MemoryControl, ReactiveControl
 from ._status import FAILURE, IDLE, RUNNING, SKIPPED, SUCCESS, Status
 
 __all__ = ["AsyncSequence", "ReactiveSequence", "Sequence", "SequenceWithMemory"]
 
 
-class Sequence(ControlNode):
+class Sequence(MemoryControl):
     """Tick the children in order until one fails or runs.
 
     * RUNNING child: return RUNNING; the next tick resumes at that child.
@@ -38,70 +39,9 @@ class Sequence(ControlNode):
     (also with no children at all).
     """
 
-    __slots__ = ("_index", "_skipped")
-    _tick_stores_status = True
-    _asynchronous = False
-
-    def __init__(self, *children: Node, name: str | None = None) -> None:
-        super().__init__(*children, name=name)
-        self._index = 0
-        self._skipped = 0
-
-    async def tick(self) -> Status:
-        """Tick from the remembered child on (see the class docstring)."""
-        children = self._children
-        count = len(children)
-        if self._status is not RUNNING:
-            if self._status is IDLE:
-                self._skipped = 0
-            self._set_status(RUNNING)
-        index = self._index
-        while index < count:
-            child = children[index]
-            previous = child._status
-            try:
-                status = await child.execute_tick()
-            except BaseException:
-                self._index = index  # keep the place, as BT.CPP does when a child throws
-                raise
-            if status is SUCCESS:
-                index += 1
-                tree = self._tree  # BT.CPP: no yield for a node outside a tree
-                if self._asynchronous and previous is IDLE and index < count and tree is not None:
-                    self._index = index
-                    tree.wake()
-                    return RUNNING
-            elif status is RUNNING:
-                self._index = index
-                return RUNNING
-            elif status is FAILURE:
-                self._index = 0
-                if not self._reset_completed_children():
-                    await self.reset_children()
-                self._set_status(FAILURE)
-                return FAILURE
-            elif status is SKIPPED:
-                index += 1
-                self._skipped += 1
-            else:
-                raise self._idle_child(child)
-        all_skipped = self._skipped == count
-        if not self._reset_completed_children():
-            await self.reset_children()
-        self._index = 0
-        self._skipped = 0
-        if all_skipped:
-            return SKIPPED
-        self._set_status(SUCCESS)
-        return SUCCESS
-
-    async def halt(self) -> None:
-        """Halt as every control does, then forget the current child."""
-        # BT.CPP clears the counters first; clearing them last is the same unless the
-        # halt is cancelled half-way, and then the index still points at a RUNNING child.
-        await super().halt()
-        self._index = 0
-        self._skipped = 0
+    __slots__ = ()
+    _next_on = SUCCESS
+    _stop_on = FAILURE
 
 
 class AsyncSequence(Sequence):
@@ -148,10 +88,11 @@ class SequenceWithMemory(ControlNode):
             if status is SUCCESS:
                 index += 1
                 self._index = index
-                tree = self._tree  # BT.CPP: no yield for a node outside a tree
-                if previous is IDLE and index < count and tree is not None:
-                    tree.wake()
-                    return RUNNING
+                if previous is IDLE and index < count:
+                    tree = self._tree
+                    if tree is not None:  # BT.CPP: no yield for a node outside a tree
+                        tree.wake()
+                        return RUNNING
             elif status is RUNNING:
                 self._index = index
                 return RUNNING
@@ -178,7 +119,7 @@ class SequenceWithMemory(ControlNode):
         return SUCCESS
 
 
-class ReactiveSequence(ControlNode):
+class ReactiveSequence(ReactiveControl):
     """A sequence that re-ticks every child from the first on each tick.
 
     Use it to keep checking conditions while a later child runs: when an earlier child
@@ -193,35 +134,5 @@ class ReactiveSequence(ControlNode):
     """
 
     __slots__ = ()
-    _tick_stores_status = True
-
-    async def tick(self) -> Status:
-        """Tick every child from the first (see the class docstring)."""
-        self._set_status(RUNNING)
-        children = self._children
-        all_skipped = True
-        for child in children:
-            status = await child.execute_tick()
-            if status is SUCCESS:
-                all_skipped = False
-            elif status is RUNNING:
-                # Halt a RUNNING sibling, reset the completed ones (BT.CPP: haltChild(i)
-                # for every i != index).
-                if not self._reset_completed_children(child):
-                    await self._reset_children(child)
-                return RUNNING
-            elif status is FAILURE:
-                if not self._reset_completed_children():
-                    await self.reset_children()
-                self._set_status(FAILURE)
-                return FAILURE
-            elif status is SKIPPED:
-                await _halt_and_reset(child)
-            else:
-                raise self._idle_child(child)
-        if not self._reset_completed_children():
-            await self.reset_children()
-        if all_skipped:
-            return SKIPPED
-        self._set_status(SUCCESS)
-        return SUCCESS
+    _next_on = SUCCESS
+    _stop_on = FAILURE
