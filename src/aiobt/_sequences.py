@@ -21,7 +21,7 @@ reactive ancestors re-check their conditions between children.
 
 from __future__ import annotations
 
-from ._node import ControlNode, Node
+from ._node import ControlNode
 from ._ordered import MemoryControl, ReactiveControl
 from ._status import FAILURE, IDLE, RUNNING, SKIPPED, SUCCESS, Status
 
@@ -55,7 +55,7 @@ class AsyncSequence(Sequence):
     _asynchronous = True
 
 
-class SequenceWithMemory(ControlNode):
+class SequenceWithMemory(MemoryControl):
     """A sequence that remembers its progress across failures and halts.
 
     * FAILURE: halt/reset the failed child and the ones after it, but keep the index:
@@ -65,13 +65,10 @@ class SequenceWithMemory(ControlNode):
       at the same child.  The index returns to 0 only when every child has completed.
     """
 
-    __slots__ = ("_index", "_skipped")
+    __slots__ = ()
     _tick_stores_status = True
-
-    def __init__(self, *children: Node, name: str | None = None) -> None:
-        super().__init__(*children, name=name)
-        self._index = 0
-        self._skipped = 0
+    _next_on = SUCCESS
+    _stop_on = FAILURE
 
     async def tick(self) -> Status:
         """Tick from the remembered child on (see the class docstring)."""
@@ -117,6 +114,10 @@ class SequenceWithMemory(ControlNode):
             return SKIPPED
         self._set_status(SUCCESS)
         return SUCCESS
+
+    async def halt(self) -> None:
+        """Halt as every control does, but keep the index (BT.CPP's choice)."""
+        await ControlNode.halt(self)
 
 
 class ReactiveSequence(ReactiveControl):
