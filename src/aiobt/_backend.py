@@ -9,6 +9,8 @@ entered, so the hot paths pay no dispatch:
   (forward or reversed), so a task made ready just before the tree yields may run after
   it; two checkpoints guarantee that every task ready at the first one has stepped
   before the second returns.
+* :func:`is_unrequested_cancellation` tells a cancellation nobody asked for (asyncio
+  lets a cancelled future raise ``CancelledError`` in whoever awaits it) from a real one.
 * :func:`thread_waker` returns a non-blocking, thread-safe way to run a callback in the
   event loop (asyncio's ``call_soon_threadsafe``, trio's ``TrioToken.run_sync_soon``).
 """
@@ -18,7 +20,7 @@ from __future__ import annotations
 import sys
 from collections.abc import Awaitable, Callable
 
-__all__ = ["current_backend", "pass_through_loop", "thread_waker"]
+__all__ = ["current_backend", "is_unrequested_cancellation", "pass_through_loop", "thread_waker"]
 
 
 def current_backend() -> str:
@@ -64,3 +66,26 @@ def thread_waker(backend: str) -> Callable[[Callable[[], object]], object]:
 
     loop = asyncio.get_running_loop()
     return loop.call_soon_threadsafe
+
+
+async def is_unrequested_cancellation() -> bool:
+    """Tell whether the cancellation the current task just caught was requested by nobody.
+
+    Call it in an ``except`` block that caught the backend's cancellation exception.
+    On trio a cancellation always comes from a cancel scope, so it is always requested.
+    On asyncio it is requested when ``Task.cancel()`` was called on this task (which is
+    how anyio's cancel scopes, ``asyncio.timeout`` and ``wait_for`` cancel), or when an
+    enclosing anyio scope is cancelled (the checkpoint then raises it again).  Anything
+    else is a cancelled future or task that the code awaited: an error, not a request.
+    """
+    if current_backend() == "trio":
+        return False
+    import asyncio
+
+    import anyio.lowlevel
+
+    task = asyncio.current_task()
+    if task is None or task.cancelling():
+        return False
+    await anyio.lowlevel.checkpoint_if_cancelled()
+    return True

@@ -27,8 +27,8 @@ from dataclasses import dataclass
 from typing import Any, ClassVar, NoReturn, TypeVar, overload
 
 import anyio
-import anyio.lowlevel
 
+from ._backend import is_unrequested_cancellation
 from ._exceptions import AiobtInternalError, NodeError, NodeStatusError, TreeDefinitionError
 from ._node import LeafNode
 from ._status import FAILURE, IDLE, RUNNING, SKIPPED, SUCCESS, Result, Status
@@ -123,7 +123,18 @@ async def _call_user(node: LeafNode, method: str, value: object) -> object:
             return await value
         except Exception as exc:
             _raise_wrapped(node, method, exc)
+        except anyio.get_cancelled_exc_class() as exc:
+            if await is_unrequested_cancellation():
+                raise _unrequested(node, method, exc) from exc
+            raise
     return value
+
+
+def _unrequested(node: LeafNode, method: str, exc: BaseException) -> NodeError:
+    return node._node_error(
+        f"{method} raised {type(exc).__name__}, but neither a halt nor the tree cancelled "
+        "it (did it await something that was cancelled elsewhere?)"
+    )
 
 
 class Condition(LeafNode):
@@ -367,18 +378,13 @@ class Action(LeafNode):
                         outcome = _coerce(self, "run()", result, _ACTION)
         except Exception as exc:
             outcome = exc
-        except BaseException as exc:
-            if self._halting or not isinstance(exc, anyio.get_cancelled_exc_class()):
+        except anyio.get_cancelled_exc_class() as exc:
+            # Not from this node's scope (that one is caught by the scope itself): the
+            # tree's task group is being cancelled, which propagates, or run() awaited
+            # something that was cancelled under it (asyncio), an error of this node.
+            if self._halting or not await is_unrequested_cancellation():
                 raise
-            # A cancellation that did not come from a halt: either the tree's task group
-            # is being cancelled (then the checkpoint raises again and it propagates) or
-            # run() awaited something that was cancelled under it (asyncio), which is an
-            # error of this node.
-            await anyio.lowlevel.checkpoint_if_cancelled()
-            outcome = self._node_error(
-                f"run() raised {type(exc).__name__}, but neither a halt nor the tree "
-                "cancelled it (did it await something that was cancelled elsewhere?)"
-            )
+            outcome = _unrequested(self, "run()", exc)
             outcome.__cause__ = exc
         finally:
             self._scope = None

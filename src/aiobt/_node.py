@@ -48,20 +48,27 @@ class Node:
     """The registration ID of the node type; defaults to the class name."""
 
     _tick_stores_status: ClassVar[bool] = False
+    _derived_execute_tick: ClassVar[bool] = False  # set on classes whose execute_tick aiobt chose
 
     def __init_subclass__(cls, **kwargs: Any) -> None:
         super().__init_subclass__(**kwargs)
         if "node_id" not in cls.__dict__:
             cls.node_id = cls.__name__
-        if "execute_tick" in cls.__dict__:
-            return  # the class drives its own ticks
-        # The class whose tick() this class uses (possibly a mixin): only a tick that
-        # declares it stores its own status may stand in for execute_tick().
-        owner = next(klass for klass in cls.__mro__ if "tick" in vars(klass))
-        if vars(owner).get("_tick_stores_status", False):
-            cls.execute_tick = vars(owner)["tick"]  # type: ignore[method-assign]
-        else:
-            cls.execute_tick = cls._generic_execute_tick  # type: ignore[method-assign]
+        # Pick execute_tick from the nearest class (possibly a mixin) that defines either
+        # a hand-written execute_tick (kept as it is) or a tick(): a tick that declares
+        # it stores its own status stands in for execute_tick(), any other one is
+        # wrapped by the generic execute_tick.
+        for klass in cls.__mro__:
+            namespace = vars(klass)
+            if "execute_tick" in namespace and not namespace.get("_derived_execute_tick"):
+                return
+            if "tick" in namespace:
+                if namespace.get("_tick_stores_status", False):
+                    cls.execute_tick = namespace["tick"]  # type: ignore[method-assign]
+                else:
+                    cls.execute_tick = cls._generic_execute_tick  # type: ignore[method-assign]
+                cls._derived_execute_tick = True
+                return
 
     def __init__(self, *, name: str | None = None) -> None:
         if name is not None and not isinstance(name, str):

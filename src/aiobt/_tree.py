@@ -237,10 +237,10 @@ class Tree:
 
     async def tick_exactly_once(self) -> Status:
         """Tick the root once and return its status; a pending wake-up stays pending."""
-        if self._halt_done is not None:
-            await self._wait_for_halt()
         token = self._begin()
         try:
+            if self._halt_done is not None:
+                await self._wait_for_halt()
             return await self._root_tick()
         finally:
             self._end(token)
@@ -251,10 +251,10 @@ class Tree:
         Before each extra tick the tree passes through the event loop, so other ready
         tasks run first.  Returns IDLE if another task halted the tree meanwhile.
         """
-        if self._halt_done is not None:
-            await self._wait_for_halt()
         token = self._begin()
         try:
+            if self._halt_done is not None:
+                await self._wait_for_halt()
             return await self._tick_once(self._halts)
         finally:
             self._end(token)
@@ -270,11 +270,11 @@ class Tree:
         """
         if max_sleep is not None and (not math.isfinite(max_sleep) or max_sleep < 0):
             raise ValueError(f"max_sleep must be None or a finite number >= 0, got {max_sleep!r}")
-        if self._halt_done is not None:
-            await self._wait_for_halt()
         token = self._begin()
-        halts = self._halts
         try:
+            if self._halt_done is not None:
+                await self._wait_for_halt()
+            halts = self._halts
             while True:
                 status = await self._tick_once(halts)
                 if status is not RUNNING:
@@ -359,20 +359,29 @@ class Tree:
                 "actions (it would wait for itself); return FAILURE instead, or halt it "
                 "from the task that ticks it"
             )
-        while self._halt_done is not None:  # one halt at a time
-            await self._halt_done.wait()
-        while self._in_root_tick:
-            done = self._root_tick_done
-            if done is None:
-                done = self._root_tick_done = anyio.Event()
-            await done.wait()
+        while True:  # one halt at a time, and never in the middle of a root tick
+            if self._halt_done is not None:
+                await self._halt_done.wait()
+            elif self._in_root_tick:
+                done = self._root_tick_done
+                if done is None:
+                    done = self._root_tick_done = anyio.Event()
+                await done.wait()
+            else:
+                break
         halt_done = self._halt_done = anyio.Event()
         self._halts += 1
         root = self._root
+        errors: list[Exception] = []
         try:
-            await root.halt_node()
-            for node in self._nodes:
-                await node.halt_node()
+            # A failing cleanup does not stop the halt: every node is still halted (the
+            # pass over all nodes reaches those a failing parent skipped), then the
+            # first error is raised.
+            for node in (root, *self._nodes):
+                try:
+                    await node.halt_node()
+                except Exception as exc:
+                    errors.append(exc)
             root.reset_status()
         finally:
             self._halt_done = None
@@ -380,3 +389,5 @@ class Tree:
             event = self._wake_event  # a tick_while_running in another task returns IDLE
             if event is not None:
                 event.set()
+        if errors:
+            raise errors[0]
