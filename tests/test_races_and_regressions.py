@@ -10,6 +10,19 @@
 * aiobt.Result and aiobt.Observer are real objects at runtime (typing.get_type_hints).
 * The yielding controls do not yield (and need no Tree) when ticked outside a tree.
 
+From the second review:
+
+* Two halts requested during another task's root tick wait for it and never overlap,
+  and no tick runs inside a halt.
+* A hand-written execute_tick() is kept by subclasses and when it comes from a mixin.
+* asyncio: a cancelled future awaited by an inline leaf (check, run, on_start,
+  on_halted) is a NodeError, while asyncio.timeout, wait_for and anyio deadlines still
+  cancel.
+* tree.halt() halts every node although a cleanup raised, then raises that error.
+* Gaps found by mutation testing: tick_once() halted during its pass through the loop,
+  a reactive parent halting a SKIPPED child left RUNNING, and leaving ``async with
+  tree`` after its own task group's scope was cancelled.
+
 Every test synchronises with events and ``anyio.wait_all_tasks_blocked()``, never with
 sleeps, and is bounded by ``anyio.fail_after`` where a regression would hang.
 """
@@ -23,6 +36,7 @@ import typing
 from collections.abc import AsyncIterator, Callable
 
 import anyio
+import anyio.abc
 import anyio.lowlevel
 import pytest
 
@@ -797,3 +811,834 @@ async def test_no_yield_outside_a_tree(
         outcomes.append((status, [child.checks for child in children]))
     assert outcomes[0] == outcomes[1]
     assert outcomes[0][0] in (SUCCESS, FAILURE)
+
+
+# -- 9. Second review: two halts during a root tick ------------------------------------
+
+
+class SlowCheck(aiobt.Condition):
+    """An async condition that, once given a gate, waits for it before returning True."""
+
+    def __init__(self, log: list[str], *, name: str | None = None) -> None:
+        super().__init__(name=name)
+        self.log = log
+        self.gate: anyio.Event | None = None
+
+    async def check(self) -> bool:
+        self.log.append("check")
+        if self.gate is not None:
+            await self.gate.wait()
+        self.log.append("checked")
+        return True
+
+
+class SlowCleanup(aiobt.StatefulAction):
+    """RUNNING until halted; its async on_halted() logs start/end around a wait for a gate."""
+
+    def __init__(self, log: list[str], cleanup: anyio.Event, *, name: str | None = None) -> None:
+        super().__init__(name=name)
+        self.log = log
+        self.cleanup = cleanup
+
+    def on_start(self) -> Status:
+        return RUNNING
+
+    def on_running(self) -> Status:
+        return RUNNING
+
+    async def on_halted(self) -> None:
+        self.log.append("start")
+        await self.cleanup.wait()
+        self.log.append("end")
+
+
+class LoggedReactiveSequence(aiobt.ReactiveSequence):
+    """A ReactiveSequence that logs when its halt() starts and ends."""
+
+    def __init__(self, *children: aiobt.Node, halts: list[str]) -> None:
+        super().__init__(*children, name="root")
+        self.halts = halts
+
+    async def halt(self) -> None:
+        self.halts.append("enter")
+        await super().halt()
+        self.halts.append("exit")
+
+
+@pytest.mark.anyio
+class TestHaltsDuringARootTick:
+    """Halts requested while another task is inside a root tick wait for it, one at a time."""
+
+    @staticmethod
+    def build(cleanup: anyio.Event) -> tuple[aiobt.Tree, SlowCheck, SlowCleanup, list[str]]:
+        """ReactiveSequence(SlowCheck, SlowCleanup), all logging to one list (and root halts)."""
+        log: list[str] = []
+        check = SlowCheck(log, name="slow")
+        work = SlowCleanup(log, cleanup, name="work")
+        halts: list[str] = []
+        tree = aiobt.Tree(LoggedReactiveSequence(check, work, halts=halts))
+        return tree, check, work, log
+
+    async def test_two_halts_during_a_root_tick_run_one_after_the_other(self) -> None:
+        """Two halt() calls made during a root tick wait for it, then never overlap."""
+        baseline = task_count()
+        cleanup = anyio.Event()
+        tree, check, work, log = self.build(cleanup)
+        root = tree.root
+        assert isinstance(root, LoggedReactiveSequence)
+        ticks: list[Status] = []
+        halted: list[int] = []
+        with anyio.fail_after(5):
+            async with entered(tree, cleanup):
+                assert await tree.tick_exactly_once() is RUNNING
+                assert work.status is RUNNING
+                log.clear()
+                check.gate = anyio.Event()
+                async with anyio.create_task_group() as tg:
+
+                    async def tick() -> None:
+                        ticks.append(await tree.tick_exactly_once())
+
+                    async def halt(index: int) -> None:
+                        await tree.halt()
+                        halted.append(index)
+
+                    tg.start_soon(tick)
+                    await anyio.wait_all_tasks_blocked()
+                    assert log == ["check"]  # the root tick waits inside the slow check
+                    tg.start_soon(halt, 0)
+                    tg.start_soon(halt, 1)
+                    await anyio.wait_all_tasks_blocked()
+                    assert log == ["check"]  # no halt starts in the middle of the root tick
+                    assert root.halts == []
+                    assert halted == []
+                    check.gate.set()
+                    await anyio.wait_all_tasks_blocked()
+                    assert ticks == [RUNNING]
+                    # One halt is in on_halted(); the other waits for it, not beside it.
+                    assert log == ["check", "checked", "start"]
+                    assert root.halts == ["enter"]
+                    assert halted == []
+                    cleanup.set()
+                assert sorted(halted) == [0, 1]
+                # Only the first halt found the node RUNNING: one on_halted(), not two.
+                assert log == ["check", "checked", "start", "end"]
+                # Each tree.halt() halts the root twice (the root, then every node); the
+                # two halts' root halts strictly alternate, four in all.
+                assert root.halts == ["enter", "exit"] * 4
+                assert all(node.status is IDLE for node in tree.nodes)
+                assert tree.root_ticks == 2
+        assert task_count() == baseline
+
+    async def test_tick_requested_during_such_a_halt_waits_for_both(self) -> None:
+        """A tick requested while the first of two halts cleans up never runs inside a halt."""
+        baseline = task_count()
+        cleanup = anyio.Event()
+        tree, check, work, log = self.build(cleanup)
+        ticks: list[Status] = []
+        halted: list[int] = []
+        with anyio.fail_after(5):
+            async with entered(tree, cleanup):
+                assert await tree.tick_exactly_once() is RUNNING
+                log.clear()
+                check.gate = anyio.Event()
+                async with anyio.create_task_group() as tg:
+
+                    async def tick() -> None:
+                        ticks.append(await tree.tick_exactly_once())
+
+                    async def halt(index: int) -> None:
+                        await tree.halt()
+                        halted.append(index)
+
+                    tg.start_soon(tick)
+                    await anyio.wait_all_tasks_blocked()
+                    tg.start_soon(halt, 0)
+                    tg.start_soon(halt, 1)
+                    await anyio.wait_all_tasks_blocked()
+                    check.gate.set()
+                    await anyio.wait_all_tasks_blocked()
+                    assert log == ["check", "checked", "start"]  # the first halt cleans up
+                    root_ticks = tree.root_ticks
+                    tg.start_soon(tick)
+                    await anyio.wait_all_tasks_blocked()
+                    assert log == ["check", "checked", "start"]  # the new tick waits
+                    assert tree.root_ticks == root_ticks
+                    assert ticks == [RUNNING]
+                    cleanup.set()
+                assert sorted(halted) == [0, 1]
+                assert ticks == [RUNNING, RUNNING]
+                assert tree.root_ticks == root_ticks + 1
+                head = ["check", "checked", "start", "end", "check", "checked"]
+                # Either the second halt ran first (the node was IDLE: no cleanup) and the
+                # tick restarted the node, or the tick ran first and the second halt
+                # halted the restarted node.  Nothing ever runs inside a halt's cleanup.
+                assert (log, work.status) in [
+                    (head, RUNNING),
+                    ([*head, "start", "end"], IDLE),
+                ]
+        assert task_count() == baseline
+
+
+# -- 10. Second review: an inherited execute_tick override is kept ----------------------
+
+
+class TracedCondition(aiobt.Condition):
+    """A Condition with a hand-written execute_tick() (a tracing wrapper, say)."""
+
+    def __init__(self, *, name: str | None = None) -> None:
+        super().__init__(name=name)
+        self.traced = 0
+
+    async def execute_tick(self) -> Status:
+        self.traced += 1
+        return await super().execute_tick()
+
+    def check(self) -> bool:
+        return True
+
+
+class PlainTracedSubclass(TracedCondition):
+    """A subclass that changes nothing."""
+
+
+class TracedSubclassWithCheck(TracedCondition):
+    """A subclass that overrides only check()."""
+
+    def check(self) -> bool:
+        return True
+
+
+class TracingMixin:
+    """A mixin defining execute_tick(): counts, then defers to the next class in the MRO."""
+
+    traced = 0
+
+    async def execute_tick(self) -> Status:
+        self.traced += 1
+        result: Status = await super().execute_tick()  # type: ignore[misc]
+        return result
+
+
+class MixedCondition(TracingMixin, aiobt.Condition):
+    """A Condition with the tracing mixin."""
+
+    def check(self) -> bool:
+        return True
+
+
+class SubOfMixedCondition(MixedCondition):
+    """A subclass of a Condition with the tracing mixin."""
+
+
+class MixedSequence(TracingMixin, aiobt.Sequence):
+    """A Sequence with the tracing mixin."""
+
+
+class SubOfMixedSequence(MixedSequence):
+    """A subclass of a Sequence with the tracing mixin."""
+
+
+class TracedSubclassWithTick(TracedCondition):
+    """A subclass of a class with a hand-written execute_tick() that overrides tick()."""
+
+    async def tick(self) -> Status:
+        return await super().tick()
+
+
+class TracedControl(aiobt.ControlNode):
+    """A user base control with a hand-written execute_tick() (a tracing wrapper)."""
+
+    def __init__(self, *children: aiobt.Node, name: str | None = None) -> None:
+        super().__init__(*children, name=name)
+        self.traced = 0
+
+    async def execute_tick(self) -> Status:
+        self.traced += 1
+        return await super().execute_tick()
+
+
+class FirstChildOnly(TracedControl):
+    """A control written on the traced base: its tick() ticks the first child."""
+
+    async def tick(self) -> Status:
+        return await self.children[0].execute_tick()
+
+
+def make_traced(kind: type[aiobt.Node]) -> aiobt.Node:
+    """An instance of *kind*: a leaf, or a control with one succeeding child."""
+    if issubclass(kind, aiobt.ControlNode):
+        return kind(Flag(True), name="traced")
+    return kind(name="traced")
+
+
+@pytest.mark.anyio
+class TestInheritedExecuteTick:
+    """A hand-written execute_tick() runs on every tick of its class and of its subclasses."""
+
+    @pytest.mark.parametrize(
+        "kind",
+        [
+            TracedCondition,
+            PlainTracedSubclass,
+            TracedSubclassWithCheck,
+            MixedCondition,
+            SubOfMixedCondition,
+            MixedSequence,
+            SubOfMixedSequence,
+        ],
+    )
+    async def test_subclass_keeps_the_override(self, kind: type[aiobt.Node]) -> None:
+        """A subclass (or a class with a mixin) defining execute_tick() keeps that override."""
+        node = make_traced(kind)
+        tree = aiobt.Tree(aiobt.Sequence(node, Steps(SUCCESS), name="root"))
+        async with tree:
+            assert await tree.tick_exactly_once() is RUNNING
+            assert node.traced == 1  # type: ignore[attr-defined]
+            assert node.status is SUCCESS  # the result is stored as ever
+            assert await tree.tick_exactly_once() is SUCCESS
+        assert node.traced == 1  # type: ignore[attr-defined]
+
+    @pytest.mark.parametrize("kind", [TracedSubclassWithTick, FirstChildOnly])
+    async def test_subclass_overriding_tick_keeps_the_inherited_override(
+        self, kind: type[aiobt.Node]
+    ) -> None:
+        """A subclass that overrides tick() still runs the execute_tick() it inherits."""
+        node = make_traced(kind)
+        tree = aiobt.Tree(aiobt.Sequence(node, Steps(SUCCESS), name="root"))
+        async with tree:
+            assert await tree.tick_exactly_once() is RUNNING
+            assert node.status is SUCCESS
+            assert node.traced == 1, (  # type: ignore[attr-defined]
+                f"{kind.__name__}.execute_tick is {kind.execute_tick.__qualname__}: the "
+                "inherited hand-written execute_tick() was replaced"
+            )
+
+
+# -- 11. Second review: foreign cancellations in inline leaves (asyncio) -----------------
+
+
+def cancelled_by_someone_else() -> asyncio.Future[bool]:
+    """An asyncio future that a third party (a client library, say) cancels in a moment."""
+    loop = asyncio.get_running_loop()
+    future: asyncio.Future[bool] = loop.create_future()
+    loop.call_soon(future.cancel)
+    return future
+
+
+class ProbeCondition(aiobt.Condition):
+    """An async check() that awaits a future someone else cancels."""
+
+    async def check(self) -> bool:
+        return await cancelled_by_someone_else()
+
+
+class ProbeSyncAction(aiobt.SyncAction):
+    """An async run() that awaits a future someone else cancels."""
+
+    async def run(self) -> bool:
+        return await cancelled_by_someone_else()
+
+
+class ProbeStart(aiobt.StatefulAction):
+    """An async on_start() that awaits a future someone else cancels."""
+
+    async def on_start(self) -> bool:
+        return await cancelled_by_someone_else()
+
+    def on_running(self) -> Status:
+        return RUNNING
+
+
+class ProbeHalted(aiobt.StatefulAction):
+    """RUNNING until halted; its async on_halted() awaits a future someone else cancels."""
+
+    def __init__(self, *, name: str | None = None) -> None:
+        super().__init__(name=name)
+        self.foreign = True  # whether on_halted() awaits a future someone else cancels
+
+    def on_start(self) -> Status:
+        return RUNNING
+
+    def on_running(self) -> Status:
+        return RUNNING
+
+    async def on_halted(self) -> None:
+        if self.foreign:
+            await cancelled_by_someone_else()
+        else:
+            await anyio.lowlevel.checkpoint()
+
+
+class Sleeper(aiobt.Condition):
+    """An async check() that awaits a long asyncio.sleep; logs its cancellation."""
+
+    def __init__(self, *, name: str | None = None) -> None:
+        super().__init__(name=name)
+        self.log: list[str] = []
+
+    async def check(self) -> bool:
+        self.log.append("awaiting")
+        try:
+            await asyncio.sleep(10)
+        except asyncio.CancelledError:
+            self.log.append("cancelled")
+            raise
+        return True
+
+
+class SleepingAction(aiobt.Action):
+    """An Action whose run() awaits a long asyncio.sleep; logs its cancellation."""
+
+    def __init__(self, *, name: str | None = None) -> None:
+        super().__init__(name=name)
+        self.log: list[str] = []
+
+    async def run(self) -> bool:
+        self.log.append("awaiting")
+        try:
+            await asyncio.sleep(10)
+        except asyncio.CancelledError:
+            self.log.append("cancelled")
+            raise
+        return True
+
+
+def sleeping_node(kind: str) -> Sleeper | SleepingAction:
+    """The node of the timeout tests: an async Condition or an Action, both awaiting."""
+    return Sleeper(name="probe") if kind == "condition" else SleepingAction(name="probe")
+
+
+@pytest.mark.anyio
+class TestInlineForeignCancellation:
+    """asyncio: a cancelled future awaited by inline user code is that node's error."""
+
+    @ASYNCIO_ONLY
+    @pytest.mark.parametrize(
+        ("kind", "method"),
+        [
+            (ProbeCondition, "check()"),
+            (ProbeSyncAction, "run()"),
+            (ProbeStart, "on_start()"),
+            (ProbeHalted, "on_halted()"),
+        ],
+    )
+    async def test_is_a_node_error_leaving_async_with(
+        self, kind: type[aiobt.LeafNode], method: str
+    ) -> None:
+        """The NodeError names the node, has the CancelledError as cause, and leaves the block."""
+        baseline = task_count()
+        node = kind(name="probe")
+        tree = aiobt.Tree(aiobt.Sequence(node, name="root"))
+
+        async def use() -> None:
+            async with tree:
+                if method == "on_halted()":
+                    # Leaving the block halts the RUNNING node.
+                    assert await tree.tick_exactly_once() is RUNNING
+                else:
+                    await tree.tick_while_running()
+
+        still_running_after_the_block = False
+        with anyio.fail_after(5), anyio.move_on_after(math.inf) as caller_scope:
+            with pytest.raises(aiobt.NodeError) as info:
+                await use()
+            await anyio.lowlevel.checkpoint()  # the caller's task is not being cancelled
+            still_running_after_the_block = True
+        error = info.value
+        assert type(error) is aiobt.NodeError
+        assert error.node_path == "root/probe"
+        assert error.node_id == kind.__name__
+        assert f"'root/probe' ({kind.__name__}): {method} raised CancelledError" in str(error)
+        assert isinstance(error.__cause__, asyncio.CancelledError)
+        assert still_running_after_the_block
+        assert not caller_scope.cancelled_caught
+        current = asyncio.current_task()
+        assert current is not None
+        assert current.cancelling() == 0
+        assert not tree.running
+        assert task_count() == baseline
+
+    @ASYNCIO_ONLY
+    async def test_from_tree_halt_and_the_tree_runs_on(self) -> None:
+        """tree.halt() raises the on_halted() NodeError as itself; the tree goes on working."""
+        node = ProbeHalted(name="probe")
+        tree = aiobt.Tree(aiobt.Sequence(node, name="root"))
+        with anyio.fail_after(5):
+            async with tree:
+                assert await tree.tick_exactly_once() is RUNNING
+                with pytest.raises(aiobt.NodeError) as info:
+                    await tree.halt()
+                assert info.value.node_path == "root/probe"
+                assert isinstance(info.value.__cause__, asyncio.CancelledError)
+                current = asyncio.current_task()
+                assert current is not None
+                assert current.cancelling() == 0
+                node.foreign = False
+                await tree.halt()  # a halt that nobody disturbs goes through
+                assert node.status is IDLE
+                assert await tree.tick_exactly_once() is RUNNING
+                assert node.status is RUNNING
+            assert node.status is IDLE  # halted quietly when leaving the block
+
+    @ASYNCIO_ONLY
+    @pytest.mark.parametrize("kind", ["condition", "action"])
+    async def test_asyncio_timeout_still_times_out(self, kind: str) -> None:
+        """asyncio.timeout around tick_while_running() while a node awaits: TimeoutError."""
+        baseline = task_count()
+        node = sleeping_node(kind)
+        tree = aiobt.Tree(aiobt.Sequence(node, name="root"))
+        timeouts: list[asyncio.Timeout] = []
+        when_expired: list[list[str]] = []
+
+        async def expire_when_awaiting() -> None:
+            await anyio.wait_all_tasks_blocked()
+            when_expired.append(list(node.log))
+            timeouts[0].reschedule(asyncio.get_running_loop().time())  # expires now
+
+        async def tick_under_a_timeout(tg: anyio.abc.TaskGroup) -> None:
+            async with asyncio.timeout(None) as timeout:
+                timeouts.append(timeout)
+                tg.start_soon(expire_when_awaiting)
+                await tree.tick_while_running()
+
+        with anyio.fail_after(5):
+            async with tree, anyio.create_task_group() as tg:
+                with pytest.raises(TimeoutError):
+                    await tick_under_a_timeout(tg)
+                assert timeouts[0].expired()
+                assert when_expired == [["awaiting"]]  # the node was awaiting
+                if kind == "condition":
+                    assert node.log == ["awaiting", "cancelled"]
+        assert node.log == ["awaiting", "cancelled"]
+        current = asyncio.current_task()
+        assert current is not None
+        assert current.cancelling() == 0
+        assert task_count() == baseline
+
+    @ASYNCIO_ONLY
+    @pytest.mark.parametrize("kind", ["condition", "action"])
+    async def test_asyncio_wait_for_still_times_out(self, kind: str) -> None:
+        """asyncio.wait_for around tick_while_running() while a node awaits: TimeoutError."""
+        baseline = task_count()
+        node = sleeping_node(kind)
+        tree = aiobt.Tree(aiobt.Sequence(node, name="root"))
+        with anyio.fail_after(5):
+            async with tree:
+                # A real (short) timeout: wait_for cannot be expired by hand.
+                with pytest.raises(TimeoutError):
+                    await asyncio.wait_for(tree.tick_while_running(), 0.02)
+                assert node.log[0] == "awaiting"
+                if kind == "condition":
+                    assert node.log == ["awaiting", "cancelled"]
+        assert node.log == ["awaiting", "cancelled"]
+        current = asyncio.current_task()
+        assert current is not None
+        assert current.cancelling() == 0
+        assert task_count() == baseline
+
+    @ASYNCIO_ONLY
+    @pytest.mark.parametrize("kind", ["condition", "action"])
+    async def test_anyio_move_on_after_still_cancels(self, kind: str) -> None:
+        """anyio's move_on_after around tick_while_running() while a node awaits: caught."""
+        baseline = task_count()
+        node = sleeping_node(kind)
+        tree = aiobt.Tree(aiobt.Sequence(node, name="root"))
+        returned: list[Status] = []
+        when_expired: list[list[str]] = []
+        with anyio.fail_after(5):
+            async with tree, anyio.create_task_group() as tg:
+                with anyio.move_on_after(math.inf) as scope:
+
+                    async def expire_when_awaiting() -> None:
+                        await anyio.wait_all_tasks_blocked()
+                        when_expired.append(list(node.log))
+                        scope.deadline = -math.inf  # the deadline passes now
+
+                    tg.start_soon(expire_when_awaiting)
+                    returned.append(await tree.tick_while_running())
+                assert scope.cancelled_caught
+                assert returned == []
+                assert when_expired == [["awaiting"]]  # the node was awaiting
+        assert node.log == ["awaiting", "cancelled"]
+        current = asyncio.current_task()
+        assert current is not None
+        assert current.cancelling() == 0
+        assert task_count() == baseline
+
+
+# -- 12. Second review: a halt goes on past a failing cleanup ---------------------------
+
+
+class BothChildren(aiobt.ControlNode):
+    """A user-written parallel-style control: ticks every child on each tick, RUNNING."""
+
+    async def tick(self) -> Status:
+        for child in self.children:
+            await child.execute_tick()
+        return RUNNING
+
+
+class FailingCleanupAction(aiobt.Action):
+    """An Action that runs until cancelled; its cleanup raises while ``fail`` is set."""
+
+    def __init__(self, *, name: str | None = None) -> None:
+        super().__init__(name=name)
+        self.fail = True
+        self.runs = 0
+        self.cleanups = 0
+
+    async def run(self) -> bool:
+        self.runs += 1
+        try:
+            await anyio.sleep_forever()
+        finally:
+            self.cleanups += 1
+            if self.fail:
+                raise RuntimeError("motor stuck")
+        return True
+
+
+class FailingOnHalted(aiobt.StatefulAction):
+    """A StatefulAction RUNNING until halted; on_halted() raises while ``fail`` is set."""
+
+    def __init__(self, *, name: str | None = None) -> None:
+        super().__init__(name=name)
+        self.fail = True
+        self.runs = 0
+        self.cleanups = 0
+
+    def on_start(self) -> Status:
+        self.runs += 1
+        return RUNNING
+
+    def on_running(self) -> Status:
+        return RUNNING
+
+    def on_halted(self) -> None:
+        self.cleanups += 1
+        if self.fail:
+            raise RuntimeError("motor stuck")
+
+
+FailingNode = FailingCleanupAction | FailingOnHalted
+
+
+def failing_node(kind: str, name: str) -> FailingNode:
+    """A node whose cleanup raises: an Action's ``finally``, or a StatefulAction's on_halted()."""
+    return FailingCleanupAction(name=name) if kind == "action" else FailingOnHalted(name=name)
+
+
+@pytest.mark.anyio
+class TestHaltPastAFailingCleanup:
+    """tree.halt() halts every node although one cleanup raised, then raises that error."""
+
+    @pytest.mark.parametrize("kind", ["action", "stateful"])
+    @pytest.mark.parametrize("failing_first", [True, False], ids=["failing-first", "failing-last"])
+    @pytest.mark.parametrize("via", ["tree.halt", "async-with-exit"])
+    async def test_other_nodes_are_halted(self, kind: str, failing_first: bool, via: str) -> None:
+        """After the NodeError, the other action cleaned up, every node is IDLE, no task is left."""
+        baseline = task_count()
+        bad = failing_node(kind, "bad")
+        good = Drive(name="good", forever_runs=2)
+        children: tuple[aiobt.Node, ...] = (bad, good) if failing_first else (good, bad)
+        tree = aiobt.Tree(BothChildren(*children, name="root"))
+        after_halt: list[object] = []
+
+        def snapshot() -> None:
+            after_halt[:] = [
+                list(good.log),
+                [(node.name, node.status) for node in tree.nodes],
+                bad.cleanups,
+                task_count(),
+            ]
+
+        async def use() -> None:
+            async with tree:
+                assert await tree.tick_exactly_once() is RUNNING
+                await good.started.wait()
+                await anyio.wait_all_tasks_blocked()
+                if via == "tree.halt":
+                    try:
+                        await tree.halt()
+                    finally:
+                        snapshot()  # still inside the tree
+                    raise AssertionError("halt() did not raise")  # pragma: no cover
+
+        with anyio.fail_after(5):
+            with pytest.raises(aiobt.NodeError) as info:
+                await use()
+            if via == "async-with-exit":
+                snapshot()
+        assert info.value.node_path == "root/bad"
+        assert isinstance(info.value.__cause__, RuntimeError)
+        assert after_halt == [
+            ["start 1", "cancelled 1", "finally 1"],  # the other action's cleanup ran
+            [("root", IDLE), *((child.name, IDLE) for child in children)],
+            1,  # the failing cleanup ran once
+            baseline,  # no task is left
+        ]
+
+    @pytest.mark.parametrize("kind", ["action", "stateful"])
+    async def test_tree_restarts_every_node_after_the_failed_halt(self, kind: str) -> None:
+        """After a halt whose cleanup raised, the next tick starts every node afresh."""
+        baseline = task_count()
+        bad = failing_node(kind, "bad")
+        good = Drive(name="good", forever_runs=2)
+        tree = aiobt.Tree(BothChildren(bad, good, name="root"))
+        with anyio.fail_after(5):
+            async with tree:
+                assert await tree.tick_exactly_once() is RUNNING
+                await anyio.wait_all_tasks_blocked()
+                with pytest.raises(aiobt.NodeError):
+                    await tree.halt()
+                bad.fail = False
+                assert await tree.tick_exactly_once() is RUNNING
+                await anyio.wait_all_tasks_blocked()
+                assert (bad.runs, good.runs) == (2, 2)  # both started again, from IDLE
+        assert task_count() == baseline
+
+    @pytest.mark.parametrize("kind", ["action", "stateful"])
+    async def test_first_of_several_cleanup_errors_is_raised(self, kind: str) -> None:
+        """With two failing cleanups, both run once and the first one's NodeError is raised."""
+        baseline = task_count()
+        first = failing_node(kind, "first")
+        second = failing_node(kind, "second")
+        tree = aiobt.Tree(BothChildren(first, second, name="root"))
+        with anyio.fail_after(5):
+            async with tree:
+                assert await tree.tick_exactly_once() is RUNNING
+                await anyio.wait_all_tasks_blocked()
+                with pytest.raises(aiobt.NodeError) as info:
+                    await tree.halt()
+                statuses = [node.status for node in tree.nodes]
+                cleanups = (first.cleanups, second.cleanups)
+                first.fail = second.fail = False
+        assert info.value.node_path == "root/first"
+        assert cleanups == (1, 1)
+        assert statuses == [IDLE, IDLE, IDLE]
+        assert task_count() == baseline
+
+
+# -- 13. Second review: gaps found by mutation testing ----------------------------------
+
+
+@pytest.mark.anyio
+async def test_tick_once_returns_idle_when_halted_during_its_pass_through_the_loop() -> None:
+    """A halt run by another task while tick_once() yields makes it return IDLE, no re-tick."""
+    baseline = task_count()
+    told = anyio.Event()
+
+    class Announce(aiobt.SyncAction):
+        def run(self) -> bool:
+            told.set()  # the halting task is ready when the sequence yields
+            return True
+
+    second = Counter(name="second")
+    tree = aiobt.Tree(aiobt.AsyncSequence(Announce(name="first"), second, name="root"))
+    halted_at: list[int] = []
+    with anyio.fail_after(5):
+        async with tree, anyio.create_task_group() as tg:
+
+            async def halt_when_told() -> None:
+                await told.wait()
+                await tree.halt()
+                halted_at.append(tree.root_ticks)
+
+            tg.start_soon(halt_when_told)
+            await anyio.wait_all_tasks_blocked()
+            status = await tree.tick_once()
+            assert halted_at == [1]  # the halt ran during tick_once's pass through the loop
+            assert status is IDLE
+            assert tree.root_ticks == 1  # the root was not ticked again after the halt
+            assert second.calls == 0
+            assert all(node.status is IDLE for node in tree.nodes)
+    assert task_count() == baseline
+
+
+class HaltRecordingSequence(aiobt.Sequence):
+    """A Sequence that records its status each time it is halted."""
+
+    def __init__(self, *children: aiobt.Node, name: str | None = None) -> None:
+        super().__init__(*children, name=name)
+        self.halted: list[Status] = []
+
+    async def halt(self) -> None:
+        self.halted.append(self.status)
+        await super().halt()
+
+
+class Skip(aiobt.Condition):
+    """A condition that is always skipped."""
+
+    def check(self) -> Status:
+        return SKIPPED
+
+
+@pytest.mark.anyio
+@pytest.mark.parametrize(
+    ("control", "last", "result"),
+    [(aiobt.ReactiveSequence, True, SUCCESS), (aiobt.ReactiveFallback, False, FAILURE)],
+)
+async def test_reactive_control_halts_a_skipped_child_left_running(
+    control: type[aiobt.ControlNode], last: bool, result: Status
+) -> None:
+    """A child that returns SKIPPED but stays RUNNING is halted and reset in the same tick."""
+    # BT.CPP's Sequence sets itself RUNNING, then returns SKIPPED when every child was
+    # skipped, and stays RUNNING; the reactive parent's haltChild(index) must halt it.
+    inner = HaltRecordingSequence(Skip(name="skip"), name="inner")
+    tree = aiobt.Tree(control(inner, Flag(last, name="last"), name="root"))
+    seen: list[tuple[Status, Status]] = []
+    tree.add_observer(
+        lambda node, previous, new: seen.append((previous, new)) if node is inner else None
+    )
+    async with tree:
+        assert await tree.tick_exactly_once() is result
+        assert seen == [(IDLE, RUNNING), (RUNNING, IDLE)]  # within that one tick
+        assert inner.halted == [RUNNING]  # halted, not only reset
+        assert inner.status is IDLE
+        seen.clear()
+        assert await tree.tick_exactly_once() is result  # it can be skipped again
+        assert seen == [(IDLE, RUNNING), (RUNNING, IDLE)]
+        assert inner.halted == [RUNNING, RUNNING]
+
+
+@pytest.mark.anyio
+@pytest.mark.parametrize("body", ["sleep_forever", "tick_while_running"])
+async def test_cancelling_the_trees_own_scope_leaves_async_with_quietly(
+    body: str, anyio_backend: str
+) -> None:
+    """Leaving ``async with tree`` as its task group's scope was cancelled: no error, no task."""
+    baseline = task_count()
+    action = Drive(name="drive")
+    tree = aiobt.Tree(aiobt.Sequence(action, name="root"))
+    reached_end_of_block = False
+    after_the_block = False
+    with anyio.fail_after(5) as deadline:
+        async with tree:
+            assert await tree.tick_exactly_once() is RUNNING
+            await action.started.wait()
+            # Reaches into the tree's private task group on purpose: nothing public cancels
+            # it, but a task of the tree may (anyio hands it the scope), and this is the
+            # path of __aexit__ that absorbs the task group's own cancellation.
+            task_group = tree._task_group
+            assert task_group is not None
+            task_group.cancel_scope.cancel()
+            if body == "sleep_forever":
+                await anyio.sleep_forever()
+            else:
+                await tree.tick_while_running()
+            reached_end_of_block = True
+        after_the_block = True
+        await anyio.lowlevel.checkpoint()  # the task is not being cancelled any more
+    assert after_the_block
+    assert not reached_end_of_block
+    assert not deadline.cancelled_caught
+    assert action.log == ["start 1", "cancelled 1", "finally 1"]
+    assert all(node.status is IDLE for node in tree.nodes)
+    assert not tree.running
+    assert task_count() == baseline
+    if anyio_backend == "asyncio":
+        current = asyncio.current_task()
+        assert current is not None
+        assert current.cancelling() == 0

@@ -282,12 +282,14 @@ class StatefulAction(LeafNode):
     async def halt(self) -> None:
         """Call ``on_halted()`` if RUNNING, then go IDLE."""
         self._halt_requested = True
-        if self._status is RUNNING:
-            try:
-                await _call_user(self, "on_halted()", self.on_halted())
-            except Exception as exc:
-                _raise_wrapped(self, "on_halted()", exc)
-        self.reset_status()
+        try:
+            if self._status is RUNNING:
+                try:
+                    await _call_user(self, "on_halted()", self.on_halted())
+                except Exception as exc:
+                    _raise_wrapped(self, "on_halted()", exc)
+        finally:
+            self.reset_status()  # halted even if the cleanup failed, so it runs once
 
 
 class Action(LeafNode):

@@ -54,21 +54,22 @@ class Node:
         super().__init_subclass__(**kwargs)
         if "node_id" not in cls.__dict__:
             cls.node_id = cls.__name__
-        # Pick execute_tick from the nearest class (possibly a mixin) that defines either
-        # a hand-written execute_tick (kept as it is) or a tick(): a tick that declares
-        # it stores its own status stands in for execute_tick(), any other one is
-        # wrapped by the generic execute_tick.
-        for klass in cls.__mro__:
+        # A hand-written execute_tick anywhere above (Node's generic one aside) is kept,
+        # as ordinary method lookup would.  Otherwise the nearest tick() (possibly from
+        # a mixin) decides: one that declares it stores its own status stands in for
+        # execute_tick(), any other one is wrapped by the generic execute_tick.
+        mro = cls.__mro__
+        for klass in mro:
             namespace = vars(klass)
-            if "execute_tick" in namespace and not namespace.get("_derived_execute_tick"):
+            derived = namespace.get("_derived_execute_tick", False)
+            if klass is not Node and "execute_tick" in namespace and not derived:
                 return
-            if "tick" in namespace:
-                if namespace.get("_tick_stores_status", False):
-                    cls.execute_tick = namespace["tick"]  # type: ignore[method-assign]
-                else:
-                    cls.execute_tick = cls._generic_execute_tick  # type: ignore[method-assign]
-                cls._derived_execute_tick = True
-                return
+        owner = vars(next(klass for klass in mro if "tick" in vars(klass)))
+        if owner.get("_tick_stores_status", False):
+            cls.execute_tick = owner["tick"]  # type: ignore[method-assign]
+        else:
+            cls.execute_tick = cls._generic_execute_tick  # type: ignore[method-assign]
+        cls._derived_execute_tick = True
 
     def __init__(self, *, name: str | None = None) -> None:
         if name is not None and not isinstance(name, str):
