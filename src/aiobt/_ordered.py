@@ -30,6 +30,9 @@ class MemoryControl(ControlNode):
     _next_on: ClassVar[Status]
     _stop_on: ClassVar[Status]
     _asynchronous: ClassVar[bool] = False  # AsyncSequence/AsyncFallback yield (SEMANTICS 1.6)
+    # SequenceWithMemory: on _stop_on keep the index (halt from that child on only), and
+    # keep it when halted too.
+    _keeps_index: ClassVar[bool] = False
 
     def __init__(self, *children: Node, name: str | None = None) -> None:
         super().__init__(*children, name=name)
@@ -67,9 +70,14 @@ class MemoryControl(ControlNode):
                 self._index = index
                 return RUNNING
             elif status is self._stop_on:
-                self._index = 0
-                if not self._reset_completed_children():
-                    await self.reset_children()
+                if self._keeps_index:
+                    self._index = index
+                    for later in range(index, count):
+                        await self.halt_child(later)
+                else:
+                    self._index = 0
+                    if not self._reset_completed_children():
+                        await self.reset_children()
                 self._set_status(status)
                 return status
             elif status is SKIPPED:
@@ -88,12 +96,13 @@ class MemoryControl(ControlNode):
         return next_on
 
     async def halt(self) -> None:
-        """Halt as every control does, then forget the current child."""
+        """Halt as every control does, then forget the current child (unless it keeps it)."""
         # BT.CPP clears the counters first; clearing them last is the same unless the
         # halt is cancelled half-way, and then the index still points at a RUNNING child.
         await super().halt()
-        self._index = 0
-        self._skipped = 0
+        if not self._keeps_index:
+            self._index = 0
+            self._skipped = 0
 
 
 class ReactiveControl(ControlNode):

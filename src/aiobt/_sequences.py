@@ -21,9 +21,8 @@ reactive ancestors re-check their conditions between children.
 
 from __future__ import annotations
 
-from ._node import ControlNode
 from ._ordered import MemoryControl, ReactiveControl
-from ._status import FAILURE, IDLE, RUNNING, SKIPPED, SUCCESS, Status
+from ._status import FAILURE, SUCCESS
 
 __all__ = ["AsyncSequence", "ReactiveSequence", "Sequence", "SequenceWithMemory"]
 
@@ -66,58 +65,10 @@ class SequenceWithMemory(MemoryControl):
     """
 
     __slots__ = ()
-    _tick_stores_status = True
     _next_on = SUCCESS
     _stop_on = FAILURE
-
-    async def tick(self) -> Status:
-        """Tick from the remembered child on (see the class docstring)."""
-        children = self._children
-        count = len(children)
-        if self._status is IDLE:
-            self._skipped = 0
-        self._set_status(RUNNING)
-        index = self._index
-        while index < count:
-            child = children[index]
-            previous = child._status
-            status = await child.execute_tick()
-            if status is SUCCESS:
-                index += 1
-                self._index = index
-                if previous is IDLE and index < count:
-                    tree = self._tree
-                    if tree is not None:  # BT.CPP: no yield for a node outside a tree
-                        tree.wake()
-                        return RUNNING
-            elif status is RUNNING:
-                self._index = index
-                return RUNNING
-            elif status is FAILURE:
-                self._index = index
-                for later in range(index, count):
-                    await self.halt_child(later)
-                self._set_status(FAILURE)
-                return FAILURE
-            elif status is SKIPPED:
-                index += 1
-                self._index = index
-                self._skipped += 1
-            else:
-                raise self._idle_child(child)
-        all_skipped = self._skipped == count
-        if not self._reset_completed_children():
-            await self.reset_children()
-        self._index = 0
-        self._skipped = 0
-        if all_skipped:
-            return SKIPPED
-        self._set_status(SUCCESS)
-        return SUCCESS
-
-    async def halt(self) -> None:
-        """Halt as every control does, but keep the index (BT.CPP's choice)."""
-        await ControlNode.halt(self)
+    _asynchronous = True  # always: BT.CPP's SequenceWithMemory has no asynch_ test
+    _keeps_index = True
 
 
 class ReactiveSequence(ReactiveControl):
