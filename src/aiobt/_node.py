@@ -294,14 +294,8 @@ class ControlNode(Node):
 
     async def _reset_children(self, keep: Node | None) -> None:
         for child in self._children:
-            if child is keep:
-                continue
-            status = child._status
-            if status is IDLE:
-                continue
-            if status is RUNNING:
-                await child.halt_node()
-            child.reset_status()
+            if child is not keep and child._status is not IDLE:
+                await _halt_and_reset(child)
 
     def _idle_child(self, child: Node) -> NodeStatusError:
         return child._node_error(  # type: ignore[return-value]
