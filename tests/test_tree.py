@@ -216,8 +216,9 @@ class TestEventDriven:
             assert tree.root_ticks >= 2
             assert action.cleaned_up
 
-    async def test_wake_from_another_task(self) -> None:
-        """tree.wake() from another task ends the sleep: the flipped condition is seen."""
+    @pytest.mark.parametrize("emitter", ["tree", "node"])
+    async def test_wake_from_another_task(self, emitter: str) -> None:
+        """tree.wake() (or Node.wake(), the same signal) from another task ends the sleep."""
         done, action = Flag(False), Forever()
         results: list[Status] = []
         async with aiobt.Tree(aiobt.ReactiveFallback(done, action)) as tree:
@@ -230,27 +231,10 @@ class TestEventDriven:
                 await action.started.wait()
                 await anyio.wait_all_tasks_blocked()
                 done.value = True
-                tree.wake()
+                (tree if emitter == "tree" else done).wake()
             assert results == [SUCCESS]
             assert tree.root_ticks == 2
             assert action.cleaned_up
-
-    async def test_node_wake(self) -> None:
-        """Node.wake() emits the same signal as Tree.wake()."""
-        done, action = Flag(False), Forever()
-        results: list[Status] = []
-        async with aiobt.Tree(aiobt.ReactiveFallback(done, action)) as tree:
-            async with anyio.create_task_group() as tg:
-
-                async def drive() -> None:
-                    results.append(await tree.tick_while_running())
-
-                tg.start_soon(drive)
-                await action.started.wait()
-                await anyio.wait_all_tasks_blocked()
-                done.value = True
-                done.wake()
-            assert results == [SUCCESS]
 
     async def test_wake_from_a_thread(self) -> None:
         """wake_from_thread() from a real threading.Thread wakes the sleeping tree."""
