@@ -31,6 +31,9 @@ class AlwaysSuccess(LeafNode):
 
     async def tick(self) -> Status:
         """Store and return SUCCESS."""
+        return self._tick_sync()
+
+    def _tick_sync(self) -> Status:
         previous = self._status
         if previous is not SUCCESS:
             self._status = SUCCESS  # inlined _set_status
@@ -54,6 +57,9 @@ class AlwaysFailure(LeafNode):
 
     async def tick(self) -> Status:
         """Store and return FAILURE."""
+        return self._tick_sync()
+
+    def _tick_sync(self) -> Status:
         previous = self._status
         if previous is not FAILURE:
             self._status = FAILURE  # inlined _set_status

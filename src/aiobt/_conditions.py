@@ -159,6 +159,7 @@ def _install(node: Node, conditions: Conditions) -> None:
     cls = type(node)
     if node._conditions is not None and not getattr(cls, "_runs_conditions", False):
         node.__class__ = _conditioned(cls)
+        node._fast = False
 
 
 _SUBCLASSES: dict[type, type] = {}

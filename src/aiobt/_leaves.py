@@ -165,6 +165,12 @@ class Condition(LeafNode):
 
     async def tick(self) -> Status:
         """Call ``check()`` and store its result."""
+        status = self._tick_sync()
+        if status.__class__ is not Status:
+            status = await status  # type: ignore[misc]
+        return status
+
+    def _tick_sync(self) -> Status | Awaitable[Status]:
         try:
             result: object = self.check()
         except Exception as exc:
@@ -174,14 +180,18 @@ class Condition(LeafNode):
         elif result is False or result is FAILURE:
             status = FAILURE
         else:
-            status = _coerce(self, "check()", await _call_user(self, "check()", result), _CONDITION)
-            if status is SKIPPED:
-                return status
+            return self._tick_rest(result)
         previous = self._status  # inlined _set_status: conditions are the hottest leaves
         if previous is not status:
             self._status = status
             if self._observers:
                 self._notify(previous, status)
+        return status
+
+    async def _tick_rest(self, result: object) -> Status:
+        status = _coerce(self, "check()", await _call_user(self, "check()", result), _CONDITION)
+        if status is not SKIPPED:
+            self._set_status(status)
         return status
 
 
@@ -261,6 +271,12 @@ class StatefulAction(LeafNode):
 
     async def tick(self) -> Status:
         """Call ``on_start()`` or ``on_running()`` and store the result."""
+        status = self._tick_sync()
+        if status.__class__ is not Status:
+            status = await status  # type: ignore[misc]
+        return status
+
+    def _tick_sync(self) -> Status | Awaitable[Status]:
         status = self._status
         if status is IDLE:
             self._halt_requested = False
@@ -276,13 +292,18 @@ class StatefulAction(LeafNode):
         except Exception as exc:
             _raise_wrapped(self, method, exc)
         if result is RUNNING or result is SUCCESS or result is FAILURE:
-            new = result
-        else:
-            new = _coerce(self, method, await _call_user(self, method, result), _STATEFUL)
-            if new is SKIPPED:
-                return new
-        assert isinstance(new, Status)
-        self._set_status(new)
+            previous = self._status  # inlined _set_status
+            if previous is not result:
+                self._status = result
+                if self._observers:
+                    self._notify(previous, result)
+            return result
+        return self._tick_rest(method, result)
+
+    async def _tick_rest(self, method: str, result: object) -> Status:
+        new = _coerce(self, method, await _call_user(self, method, result), _STATEFUL)
+        if new is not SKIPPED:
+            self._set_status(new)
         return new
 
     async def halt(self) -> None:

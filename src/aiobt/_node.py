@@ -19,7 +19,7 @@ subclass that overrides ``tick()`` without that flag gets the generic ``execute_
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator
+from collections.abc import Awaitable, Callable, Iterator
 from typing import TYPE_CHECKING, Any, ClassVar, Self, TypeAlias
 
 from ._blackboard import Blackboard
@@ -61,6 +61,7 @@ class Node:
     __slots__ = (
         "_blackboard",
         "_conditions",
+        "_fast",
         "_observers",
         "_parent",
         "_path",
@@ -76,6 +77,14 @@ class Node:
     _port_specs: ClassVar[dict[str, PortSpec]] = {}
 
     _tick_stores_status: ClassVar[bool] = False
+    if TYPE_CHECKING:
+
+        def _tick_sync(self) -> Status | Awaitable[Status]:
+            """Tick without a coroutine (only on classes with ``_sync_capable``)."""
+
+    _sync_capable: ClassVar[bool] = False
+    """True on classes with a ``_tick_sync()``: parents call it instead of awaiting
+    ``execute_tick()`` (no coroutine); it returns the Status, or an awaitable of it."""
     _derived_execute_tick: ClassVar[bool] = False  # set on classes whose execute_tick aiobt chose
 
     def __init_subclass__(cls, **kwargs: Any) -> None:
@@ -86,6 +95,17 @@ class Node:
         for base in reversed(cls.__mro__[1:]):
             inherited.update(vars(base).get("_port_specs", {}))
         cls._port_specs = collect_specs(cls, inherited, _NODE_MEMBERS)
+        # The nearest tick wins, as method lookup would: it is synchronous-capable only if
+        # its class also defines _tick_sync; a hand-written execute_tick never is.
+        for klass in cls.__mro__:
+            namespace = vars(klass)
+            derived = namespace.get("_derived_execute_tick", False)
+            if klass is not Node and "execute_tick" in namespace and not derived:
+                cls._sync_capable = False
+                break
+            if "tick" in namespace or "_tick_sync" in namespace:
+                cls._sync_capable = "_tick_sync" in namespace
+                break
         # A hand-written execute_tick anywhere above (Node's generic one aside) is kept,
         # as ordinary method lookup would.  Otherwise the nearest tick() (possibly from
         # a mixin) decides: one that declares it stores its own status stands in for
@@ -114,6 +134,7 @@ class Node:
         self._observers: list[Observer] = _NO_OBSERVERS
         self._blackboard: Blackboard | None = None
         self._conditions: Conditions | None = None
+        self._fast: bool = self._sync_capable
         specs = self._port_specs
         self._ports: dict[str, Any] = bind_ports(self, specs, ports) if specs or ports else {}
 

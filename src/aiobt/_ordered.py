@@ -14,18 +14,30 @@ The public classes, with their documentation, are in ``_sequences`` and ``_fallb
 
 from __future__ import annotations
 
+from collections.abc import Awaitable
 from typing import Any, ClassVar
 
-from ._node import ControlNode, Node, _halt_and_reset
+from ._node import ControlNode, LeafNode, Node, _halt_and_reset
 from ._status import IDLE, RUNNING, SKIPPED, Status
 
 __all__ = ["MemoryControl", "ReactiveControl"]
 
+_START = object()  # handed over: tick the current child (it has not been ticked yet)
+
 
 class MemoryControl(ControlNode):
-    """Sequence/Fallback: tick from the remembered child on; optionally yield."""
+    """Sequence/Fallback: tick from the remembered child on; optionally yield.
 
-    __slots__ = ("_index", "_skipped")
+    A control whose children are all leaves that tick without a coroutine (``_fast``)
+    is itself fast: :meth:`_tick_sync` runs the loop as plain calls, and its parent
+    calls it instead of awaiting :meth:`tick`.  The first thing that needs an await (a
+    child that is not fast, a leaf that returned an awaitable, a RUNNING child to halt)
+    hands over to :meth:`tick`, which carries on from the same child.  Controls of
+    controls stay awaited: a deep chain of plain calls crosses CPython 3.11's frame-stack
+    chunks on every tick, which costs more than the coroutines it saves.
+    """
+
+    __slots__ = ("_handover", "_index", "_skipped")
     _tick_stores_status = True
     _next_on: ClassVar[Status]
     _stop_on: ClassVar[Status]
@@ -38,23 +50,53 @@ class MemoryControl(ControlNode):
         super().__init__(*children, name=name, **ports)
         self._index = 0
         self._skipped = 0
+        # What _tick_sync() handed over to tick(): None, or the current child's result
+        # (a Status, or an awaitable of it), or _START to tick the current child.
+        self._handover: object = None
+        if self._fast:
+            self._fast = (
+                not self._asynchronous
+                and not self._keeps_index
+                and all(isinstance(child, LeafNode) and child._fast for child in children)
+            )
 
     async def tick(self) -> Status:
         """Tick from the remembered child on (see the class docstring)."""
+        handover = self._handover
+        if handover is not None:  # _tick_sync() started this tick, and needs an await
+            self._handover = None
+            if handover is not _START:  # the current child's result
+                status = await self._settle(handover)
+                if status is not None:
+                    return status
+        elif self._fast:
+            result = self._tick_sync()
+            if result.__class__ is Status:
+                return result
+            return await result  # type: ignore[misc, no-any-return]
+        else:
+            status = self._status
+            if status is not RUNNING:
+                if status is IDLE:
+                    self._skipped = 0
+                self._status = RUNNING  # inlined _set_status
+                if self._observers:
+                    self._notify(status, RUNNING)
         children = self._children
         count = len(children)
         next_on = self._next_on
         asynchronous = self._asynchronous
-        if self._status is not RUNNING:
-            if self._status is IDLE:
-                self._skipped = 0
-            self._set_status(RUNNING)
         index = self._index
         while index < count:
             child = children[index]
             previous = child._status
             try:
-                status = await child.execute_tick()
+                if child._fast:  # a leaf that ticks without a coroutine
+                    status = child._tick_sync()  # type: ignore[assignment]
+                    if status.__class__ is not Status:
+                        status = await status  # type: ignore[misc]
+                else:
+                    status = await child.execute_tick()
             except BaseException:
                 self._index = index  # keep the place, as BT.CPP does when a child throws
                 raise
@@ -86,19 +128,114 @@ class MemoryControl(ControlNode):
             else:
                 raise self._idle_child(child)
         all_skipped = self._skipped == count
-        if not self._reset_completed_children():
-            await self.reset_children()
+        for child in children:  # inlined _reset_completed_children()
+            status = child._status
+            if status is IDLE:
+                continue
+            if status is RUNNING:
+                await self.reset_children()
+                break
+            child._status = IDLE
+            if child._observers:
+                child._notify(status, IDLE)
         self._index = 0
         self._skipped = 0
         if all_skipped:
             return SKIPPED
-        self._set_status(next_on)
+        self._status = next_on  # inlined _set_status: RUNNING -> next_on
+        if self._observers:
+            self._notify(RUNNING, next_on)
+        return next_on
+
+    def _tick_sync(self) -> Status | Awaitable[Status]:
+        # tick() as plain calls, for a fast control; see the class docstring.
+        status = self._status
+        if status is not RUNNING:
+            if status is IDLE:
+                self._skipped = 0
+            self._status = RUNNING  # inlined _set_status
+            if self._observers:
+                self._notify(status, RUNNING)
+        children = self._children
+        count = len(children)
+        next_on = self._next_on
+        for index in range(self._index, count):
+            child = children[index]
+            if not child._fast:
+                return self._hand_over(index, _START)
+            try:
+                status = child._tick_sync()  # type: ignore[assignment]
+            except BaseException:
+                self._index = index  # keep the place, as BT.CPP does when a child throws
+                raise
+            if status is next_on:
+                continue
+            if status is RUNNING:
+                self._index = index
+                return RUNNING
+            if status is self._stop_on:
+                if not self._reset_completed_children():
+                    return self._hand_over(index, status)
+                self._index = 0
+                self._set_status(status)
+                return status
+            if status is SKIPPED:
+                self._skipped += 1
+            elif status.__class__ is not Status:
+                return self._hand_over(index, status)
+            else:
+                raise self._idle_child(child)
+        all_skipped = self._skipped == count
+        if not self._reset_completed_children():
+            return self._hand_over(count, _START)
+        return self._finish(all_skipped)
+
+    async def _settle(self, result: object) -> Status | None:
+        # The handed-over result of the current child (of a fast control, so neither
+        # asynchronous nor keeping its index): the final status, or None to go on.
+        index = self._index
+        child = self._children[index]
+        status = result
+        if status.__class__ is not Status:
+            status = await result  # type: ignore[misc]
+        if status is self._next_on:
+            self._index = index + 1
+        elif status is SKIPPED:
+            self._index = index + 1
+            self._skipped += 1
+        elif status is RUNNING:
+            return RUNNING
+        elif status is self._stop_on:
+            self._index = 0
+            await self.reset_children()
+            self._set_status(status)
+            return status
+        else:
+            raise self._idle_child(child)
+        return None
+
+    def _hand_over(self, index: int, pending: object) -> Awaitable[Status]:
+        self._index = index
+        self._handover = pending
+        return self.tick()
+
+    def _finish(self, all_skipped: bool) -> Status:
+        # Every child returned next_on or SKIPPED, and all are reset.
+        self._index = 0
+        self._skipped = 0
+        if all_skipped:
+            return SKIPPED
+        next_on = self._next_on
+        self._status = next_on  # inlined _set_status: RUNNING -> next_on
+        if self._observers:
+            self._notify(RUNNING, next_on)
         return next_on
 
     async def halt(self) -> None:
         """Halt as every control does, then forget the current child (unless it keeps it)."""
         # BT.CPP clears the counters first; clearing them last is the same unless the
         # halt is cancelled half-way, and then the index still points at a RUNNING child.
+        self._handover = None
         await super().halt()
         if not self._keeps_index:
             self._index = 0
@@ -115,18 +252,36 @@ class ReactiveControl(ControlNode):
 
     async def tick(self) -> Status:
         """Tick every child from the first (see the class docstring)."""
-        self._set_status(RUNNING)
+        previous = self._status
+        if previous is not RUNNING:
+            self._status = RUNNING  # inlined _set_status
+            if self._observers:
+                self._notify(previous, RUNNING)
         next_on = self._next_on
         all_skipped = True
-        for child in self._children:
-            status = await child.execute_tick()
+        children = self._children
+        for child in children:
+            if child._fast:  # a leaf that ticks without a coroutine
+                status = child._tick_sync()
+                if status.__class__ is not Status:
+                    status = await status  # type: ignore[misc]
+            else:
+                status = await child.execute_tick()
             if status is next_on:
                 all_skipped = False
             elif status is RUNNING:
                 # Halt a RUNNING sibling, reset the completed ones (BT.CPP: haltChild(i)
-                # for every i != index).
-                if not self._reset_completed_children(child):
-                    await self._reset_children(child)
+                # for every i != index); inlined _reset_completed_children(child).
+                for other in children:
+                    status = other._status
+                    if status is IDLE or other is child:
+                        continue
+                    if status is RUNNING:
+                        await self._reset_children(child)
+                        break
+                    other._status = IDLE
+                    if other._observers:
+                        other._notify(status, IDLE)
                 return RUNNING
             elif status is self._stop_on:
                 if not self._reset_completed_children():

@@ -301,13 +301,31 @@ class Tree:
 
     async def tick_exactly_once(self) -> Status:
         """Tick the root once and return its status; a pending wake-up stays pending."""
-        token = self._begin()
+        if self._driving or self._task_group is None or _TICKING.get() is self:
+            self._begin()  # raises the error that applies
+        self._driving = True
+        token = _TICKING.set(self)
         try:
             if self._halt_done is not None:
                 await self._wait_for_halt()
-            return await self._root_tick()
+            # inlined _root_tick(): the hot path of a tick loop
+            root = self._root
+            self._root_ticks += 1
+            self._in_root_tick = True
+            try:
+                status = await root.execute_tick()
+            finally:
+                self._in_root_tick = False
+                done = self._root_tick_done
+                if done is not None:
+                    self._root_tick_done = None
+                    done.set()
+            if status is SUCCESS or status is FAILURE:
+                root.reset_status()
+            return status
         finally:
-            self._end(token)
+            self._driving = False
+            _TICKING.reset(token)
 
     async def tick_once(self) -> Status:
         """Tick the root; while it returns RUNNING and the wake-up signal was emitted, tick again.
