@@ -1604,11 +1604,16 @@ async def test_reactive_control_halts_a_skipped_child_left_running(
 
 
 @pytest.mark.anyio
+@pytest.mark.parametrize("anyio_backend", ["trio"])  # on asyncio a tree has no task group
 @pytest.mark.parametrize("body", ["sleep_forever", "tick_while_running"])
 async def test_cancelling_the_trees_own_scope_leaves_async_with_quietly(
     body: str, anyio_backend: str
 ) -> None:
-    """Leaving ``async with tree`` as its task group's scope was cancelled: no error, no task."""
+    """Leaving ``async with tree`` as its task group's scope was cancelled: no error, no task.
+
+    Only trio trees have an anyio task group (a nursery); on asyncio the tree's tasks are
+    plain asyncio tasks (``_tree._AsyncioTasks``) and there is no scope to hand out.
+    """
     baseline = task_count()
     action = Drive(name="drive")
     tree = aiobt.Tree(aiobt.Sequence(action, name="root"))

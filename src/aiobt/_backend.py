@@ -31,27 +31,22 @@ def current_backend() -> str:
     return "asyncio"
 
 
-def pass_through_loop(backend: str) -> Callable[[], Awaitable[None]]:
-    """Return a coroutine function that lets every ready task step once."""
-    if backend == "trio":
-        import trio
+async def _trio_pass() -> None:
+    import trio
 
-        checkpoint = trio.lowlevel.checkpoint
+    await trio.lowlevel.checkpoint()
+    await trio.lowlevel.checkpoint()
 
-        async def trio_pass() -> None:
-            await checkpoint()
-            await checkpoint()
 
-        return trio_pass
-
+async def _asyncio_pass() -> None:
     import asyncio
 
-    sleep = asyncio.sleep
+    await asyncio.sleep(0)
 
-    async def asyncio_pass() -> None:
-        await sleep(0)
 
-    return asyncio_pass
+def pass_through_loop(backend: str) -> Callable[[], Awaitable[None]]:
+    """Return a coroutine function that lets every ready task step once."""
+    return _trio_pass if backend == "trio" else _asyncio_pass
 
 
 def thread_waker(backend: str) -> Callable[[Callable[[], object]], object]:

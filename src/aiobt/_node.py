@@ -451,7 +451,10 @@ class ControlNode(Node):
 
     def __init__(self, *children: Node, name: str | None = None, **ports: Any) -> None:
         super().__init__(name=name, **ports)
-        self._children: tuple[Node, ...] = tuple(self._adopt(child) for child in children)
+        adopt = self._adopt
+        for child in children:
+            adopt(child)
+        self._children: tuple[Node, ...] = children
 
     @property
     def children(self) -> tuple[Node, ...]:

@@ -84,7 +84,9 @@ _REF = re.compile(r"^\{(.*)\}$", re.DOTALL)
 def parse_ref(text: str, port: str) -> Ref | None:
     """``"{key}"`` -> ``Ref("key")``; ``"{=}"`` and ``"="`` -> ``Ref(port)``; else None."""
     stripped = text.strip()
-    if stripped in ("{=}", "="):
+    if stripped[:1] != "{":
+        return Ref(port) if stripped == "=" else None
+    if stripped == "{=}":
         return Ref(port)
     match = _REF.match(stripped)
     if match is None:
@@ -314,10 +316,14 @@ def bind_ports(
     Raises:
         PortError: an undeclared port, a missing required input, a bad literal.
     """
-    by_attribute = {spec.attribute: spec for spec in specs.values() if spec.attribute}
+    by_attribute: dict[str, PortSpec] | None = None  # made only if a key is not a name
     bindings: dict[str, Any] = {}
     for key, value in given.items():
-        spec = specs.get(key) or by_attribute.get(key)
+        spec = specs.get(key)
+        if spec is None:
+            if by_attribute is None:
+                by_attribute = {spec.attribute: spec for spec in specs.values() if spec.attribute}
+            spec = by_attribute.get(key)
         if spec is None:
             declared = ", ".join(sorted(specs)) or "none"
             raise PortError(
@@ -334,7 +340,7 @@ def bind_ports(
                 f"key ({{key}} in XML, aiobt.Ref('key') in Python), not to {short_repr(value)}"
             )
         try:
-            converted = spec.convert(value)
+            converted = ref if ref is not None else spec.convert(value)
         except (TypeError, ValueError) as exc:
             raise PortError(
                 f"{_where(node)}: port {spec.name!r} ({spec.python_type_name}) cannot take "

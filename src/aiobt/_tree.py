@@ -13,6 +13,7 @@ the next :meth:`Tree.tick_once` that returns RUNNING ticks once more at once.
 
 from __future__ import annotations
 
+import asyncio
 import math
 from collections.abc import Awaitable, Callable, Coroutine, Mapping
 from contextvars import ContextVar
@@ -58,6 +59,33 @@ class Tree:
             blackboard key is used by ports of incompatible types.
     """
 
+    # Slots keep a tree small when a service runs thousands of them; __dict__ (made only
+    # when needed) still lets code attach attributes of its own.
+    __slots__ = (
+        "__dict__",
+        "__weakref__",
+        "_blackboard",
+        "_call_soon_threadsafe",
+        "_driving",
+        "_halt_done",
+        "_halts",
+        "_in_root_tick",
+        "_live_tasks",
+        "_loop",
+        "_nodes",
+        "_observers",
+        "_pass_through",
+        "_root",
+        "_root_tick_done",
+        "_root_ticks",
+        "_task_group",
+        "_wake_event",
+        "_wake_future",
+        "_wake_pending",
+        "name",
+        "script_enums",
+    )
+
     def __init__(
         self,
         root: Node,
@@ -82,11 +110,13 @@ class Tree:
         self._adopt(root, blackboard, nodes)
         self._nodes: tuple[Node, ...] = tuple(nodes)
 
-        self._task_group: TaskGroup | None = None
+        self._task_group: TaskGroup | _AsyncioTasks | None = None
         self._pass_through: Callable[[], Awaitable[None]] | None = None
         self._call_soon_threadsafe: Callable[[Callable[[], object]], Any] | None = None
         self._wake_pending = False
         self._wake_event: anyio.Event | None = None
+        self._wake_future: asyncio.Future[None] | None = None  # asyncio: what _sleep awaits
+        self._loop: asyncio.AbstractEventLoop | None = None  # asyncio only
         self._driving = False
         self._in_root_tick = False
         self._root_tick_done: anyio.Event | None = None
@@ -100,8 +130,11 @@ class Tree:
     def _adopt(self, root: Node, board: Blackboard, nodes: list[Node]) -> None:
         # Pre-order, without recursion (a generated tree may be deep).
         stack: list[tuple[Node, Blackboard, int]] = [(root, board, 1)]
+        pop = stack.pop
+        push = stack.extend
+        observers = self._observers
         while stack:
-            node, board, depth = stack.pop()
+            node, board, depth = pop()
             if depth > MAX_DEPTH:
                 raise TreeDefinitionError(
                     f"node {node.path!r} ({node.node_id}) is nested deeper than {MAX_DEPTH} "
@@ -113,15 +146,19 @@ class Tree:
                     "create a new node instance for every place in a tree"
                 )
             node._tree = self
-            node._observers = self._observers
+            node._observers = observers
             node._blackboard = board
             parent = node._parent
-            node._path = node.name if parent is None else f"{parent.path}/{node.name}"
+            # pre-order: the parent's _path is already set
+            node._path = node.name if parent is None else f"{parent._path}/{node.name}"
             if node._ports:
                 _declare_ports(node, board)
             nodes.append(node)
-            inner = node._scope_for_children(board)
-            stack.extend((child, inner, depth + 1) for child in reversed(node.children))
+            children = node.children
+            if children:
+                inner = node._scope_for_children(board)
+                depth += 1
+                push([(child, inner, depth) for child in reversed(children)])
 
     # -- structure ----------------------------------------------------------------------
 
@@ -180,11 +217,16 @@ class Tree:
         if self._task_group is not None:
             raise TreeUsageError(f"tree {self.name!r} is already entered; enter it only once")
         backend = current_backend()
-        task_group = anyio.create_task_group()
+        task_group: TaskGroup | _AsyncioTasks = (
+            _AsyncioTasks(self) if backend == "asyncio" else anyio.create_task_group()
+        )
         await task_group.__aenter__()
         self._task_group = task_group
         self._pass_through = pass_through_loop(backend)
-        self._call_soon_threadsafe = thread_waker(backend)
+        if backend == "asyncio":  # no bound method per tree: wake_from_thread asks the loop
+            self._loop = asyncio.get_running_loop()
+        else:
+            self._call_soon_threadsafe = thread_waker(backend)
         return self
 
     async def __aexit__(
@@ -204,9 +246,13 @@ class Tree:
             if self._live_tasks:
                 # Tasks the halt did not wait for: a timer whose cancellation has not run
                 # yet, a cleanup that failed, a task that escaped.  None outlives the tree.
-                task_group.cancel_scope.cancel()
+                if isinstance(task_group, _AsyncioTasks):
+                    task_group.cancel()
+                else:
+                    task_group.cancel_scope.cancel()
             self._task_group = None
             self._call_soon_threadsafe = None
+            self._loop = None
             # A cancellation in flight goes to the task group, which may be its origin;
             # any other exception propagates by itself (the task group would only wrap it
             # in an ExceptionGroup).
@@ -216,7 +262,7 @@ class Tree:
                 await task_group.__aexit__(None, None, None)
         return True if absorbed else None  # True: the task group's own cancellation
 
-    def _spawn(self, function: Callable[[], Coroutine[Any, Any, None]], name: str) -> None:
+    def _spawn(self, function: Callable[[], Coroutine[Any, Any, None]], name: str) -> Any:
         task_group = self._task_group
         if task_group is None:
             raise TreeUsageError(
@@ -224,7 +270,9 @@ class Tree:
                 "tick it inside 'async with tree:'"
             )
         self._live_tasks += 1
-        task_group.start_soon(self._run_task, function, name=name)
+        if task_group.__class__ is _AsyncioTasks:  # counts down when the task is done
+            return task_group.start_soon(function, name=name)
+        return task_group.start_soon(self._run_task, function, name=name)
 
     async def _run_task(self, function: Callable[[], Coroutine[Any, Any, None]]) -> None:
         try:
@@ -241,9 +289,18 @@ class Tree:
         thread use :meth:`wake_from_thread`.
         """
         self._wake_pending = True
+        self._release_sleeper()
+
+    def _release_sleeper(self) -> None:
+        # Ends the wait of whoever sleeps on the wake-up signal (_sleep, _sleeper).
         event = self._wake_event
         if event is not None:
             event.set()
+        future = self._wake_future
+        if future is not None:
+            self._wake_future = None
+            if not future.done():
+                future.set_result(None)
 
     def wake_from_thread(self) -> None:
         """Emit the wake-up signal from any thread; does not block.
@@ -252,7 +309,9 @@ class Tree:
             TreeUsageError: the tree is not running, or its event loop has stopped.
         """
         call_soon = self._call_soon_threadsafe
-        if call_soon is None:
+        if call_soon is None and self._loop is not None:
+            call_soon = self._loop.call_soon_threadsafe
+        if call_soon is None or self._task_group is None:
             raise TreeUsageError(f"tree {self.name!r} is not running; nothing to wake")
         try:
             call_soon(self.wake)
@@ -280,10 +339,36 @@ class Tree:
             return True
         return await self._sleep(max_sleep)
 
+    def _sleeper(self, max_sleep: float | None) -> Awaitable[object]:
+        # What to await for the wake-up signal, while none is pending.  On asyncio,
+        # without a bound, a bare future, which the wake-up sets (and forgets): no
+        # coroutine stays suspended for it, which is a fifth of what an idle tree weighs.
+        loop = self._loop
+        if loop is not None and max_sleep is None:
+            future: asyncio.Future[None] = loop.create_future()
+            self._wake_future = future
+            return future
+        return self._sleep(max_sleep)
+
     async def _sleep(self, max_sleep: float | None) -> bool:
         if self._wake_pending:
             self._wake_pending = False
             return True
+        loop = self._loop
+        if loop is not None:  # asyncio: a bare future is the cheapest thing to wait on
+            future = self._wake_future = loop.create_future()
+            try:
+                if max_sleep is None:
+                    await future
+                else:
+                    with anyio.move_on_after(max_sleep):
+                        await future
+            finally:
+                if self._wake_future is future:
+                    self._wake_future = None
+            woken = self._wake_pending or (future.done() and not future.cancelled())
+            self._wake_pending = False
+            return woken
         event = self._wake_event = anyio.Event()
         try:
             if max_sleep is None:
@@ -361,7 +446,9 @@ class Tree:
                 status = await self._tick_once(halts)
                 if status is not RUNNING:
                     return status
-                await self._sleep(max_sleep)
+                if not self._wake_pending:
+                    await self._sleeper(max_sleep)
+                self._wake_pending = False
                 if self._halts != halts:
                     return IDLE
         finally:
@@ -468,11 +555,75 @@ class Tree:
         finally:
             self._halt_done = None
             halt_done.set()
-            event = self._wake_event  # a tick_while_running in another task returns IDLE
-            if event is not None:
-                event.set()
+            self._release_sleeper()  # a tick_while_running in another task returns IDLE
         if errors:
             raise errors[0]
+
+
+class _AsyncioTasks:
+    """The tree's task group on asyncio: plain asyncio tasks, cancelled and awaited on exit.
+
+    What the tree needs of an anyio task group (``start_soon``, cancel everything,
+    ``async with``) without anyio's task handle, cancel scope and task state for every
+    task, which made a tree of one action cost twice as much as the action itself (see
+    benchmarks/PROFILE.md).  Nothing is lost: an Action still runs ``run()`` in its own
+    anyio cancel scope, so a halt cancels it the anyio way (again at every unshielded
+    await, shields respected), and the tree's exit halts every node, in a shielded
+    scope, before it waits here.  Only the tasks that are left after that halt (see
+    ``Tree.__aexit__``) are cancelled natively.  aiobt's tasks catch every
+    ``Exception``; any other ``BaseException`` a task ends with is raised when the tree
+    exits (asyncio itself stops the loop for ``KeyboardInterrupt`` and ``SystemExit``).
+    trio keeps anyio's task group, a nursery, which costs little there.
+    """
+
+    __slots__ = ("_error", "_tasks", "_tree")
+
+    def __init__(self, tree: Tree) -> None:
+        self._tree = tree
+        self._tasks: list[asyncio.Task[None]] = []  # a few at a time: smaller than a set
+        self._error: BaseException | None = None
+
+    def cancel(self) -> None:
+        """Cancel every task that is still running."""
+        for task in self._tasks:
+            task.cancel()  # done callbacks run later: the list does not change here
+
+    async def __aenter__(self) -> Self:
+        return self
+
+    def start_soon(
+        self, function: Callable[..., Coroutine[Any, Any, None]], *args: Any, name: object = None
+    ) -> asyncio.Task[None]:
+        """Start ``function(*args)`` as an asyncio task."""
+        task = asyncio.get_running_loop().create_task(function(*args), name=str(name))
+        self._tasks.append(task)
+        task.add_done_callback(self._done)
+        return task
+
+    def _done(self, task: asyncio.Task[None]) -> None:
+        self._tasks.remove(task)
+        self._tree._live_tasks -= 1
+        if not task.cancelled() and self._error is None:
+            self._error = task.exception()
+
+    async def __aexit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        traceback: TracebackType | None,
+    ) -> bool | None:
+        cancelled: BaseException | None = None
+        while self._tasks:
+            try:
+                await asyncio.wait(list(self._tasks))
+            except asyncio.CancelledError as error:  # wait for them all the same
+                cancelled = error
+                self.cancel()
+        if self._error is not None:
+            raise self._error
+        if cancelled is not None:
+            raise cancelled
+        return None
 
 
 def _declare_ports(node: Node, board: Blackboard) -> None:

@@ -14,6 +14,16 @@ The loader turns every element into the same node objects the Python API builds:
 
 Every error is a :class:`~aiobt.TreeDefinitionError` raised before any tick, whose
 message starts with the file and line and names the node.
+
+How a load runs: :func:`~aiobt._xmldoc.parse_xml` turns the text into :class:`Element`
+objects (tag, attributes, children, line) in one expat pass; :meth:`Loader.read` checks
+the document's structure and collects its trees, includes and SubTree models into a
+:class:`Document`; :meth:`Loader.build` then walks one tree's elements depth first,
+checking each element before its children (node ID, children count, ...) and calling
+the node's class after them.  The walk is the hot path of a load, so it looks each
+node ID up once per load (``Loader._plans``: the class and whether it is a control, a
+decorator or a leaf), copies no attribute dict when an element has only a name, and
+computes substitution paths only when the registry has substitution rules.
 """
 
 from __future__ import annotations
@@ -23,7 +33,7 @@ import os
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, TypeAlias
 
 from ._conditions import CONDITION_ATTRIBUTES, attach_conditions
 from ._convert import convert_from_string, short_repr
@@ -34,11 +44,15 @@ from ._subtree import SubTree
 from ._xmldoc import MAX_DEPTH, Element, parse_xml
 
 if TYPE_CHECKING:
-    from ._registry import Registry
+    from ._registry import Registry, SubstitutionRule
 
 __all__ = ["GENERIC_TAGS", "Document", "Loader", "TreeDefinition", "relocate"]
 
 GENERIC_TAGS = frozenset({"Action", "Condition", "Control", "Decorator"})
+# What a registered class is, for the children check and the constructor's signature.
+_CONTROL, _DECORATOR, _LEAF = 0, 1, 2
+_Plan: TypeAlias = "tuple[Callable[..., Node], int]"  # (a Node subclass, its kind)
+
 _PORT_TAGS = {
     "input_port": Direction.INPUT,
     "output_port": Direction.OUTPUT,
@@ -114,6 +128,8 @@ class Loader:
 
     def __init__(self, registry: Registry) -> None:
         self._registry = registry
+        self._has_rules = bool(registry._substitutions)
+        self._plans: dict[str, _Plan] = {}  # node ID -> (class, kind), filled as met
 
     # -- documents ----------------------------------------------------------------------
 
@@ -270,37 +286,52 @@ class Loader:
                 f"the tree is nested deeper than {MAX_DEPTH} levels (SubTrees expanded: "
                 f"{' -> '.join(stack)}); split it or flatten it",
             )
-        if element.tag == "SubTree":
+        tag = element.tag
+        if tag == "SubTree":
             node = self._build_subtree(document, element, stack, elements, prefix, scope)
             elements[id(node)] = element
             return node
-        attributes = dict(element.attributes)
-        if element.tag in GENERIC_TAGS:
-            node_id = attributes.pop("ID", None)
+        attributes = element.attributes
+        if tag in GENERIC_TAGS:
+            node_id = attributes.get("ID")
             if not node_id:
-                raise _error(element, f'<{element.tag}> needs an ID="..." attribute')
+                raise _error(element, f'<{tag}> needs an ID="..." attribute')
         else:
-            node_id = element.tag
-            attributes.pop("ID", None)
-        name = attributes.pop("name", None)
+            node_id = tag
+        name = attributes.get("name")
         shown = name if name is not None else node_id
         path = prefix + shown
-        conditions = _pop_conditions(attributes)
-        rule = self._registry._substitution_for(node_id, name, (path, scope + shown))
-        if rule is not None and not isinstance(rule, str):
-            node = self._substitute(element, rule, shown)
-            self._attach(element, node, conditions)  # BT.CPP keeps them on the substitute
-            elements[id(node)] = element
-            return node
-        cls = self._node_type(element, rule or node_id, document)
-        self._check_children(element, cls, node_id)
-        self._check_reactive(element, node_id)
-        children = [
-            self._build(document, child, stack, elements, path + "/", scope)
-            for child in element.children
-        ]
-        node = self._construct(element, cls, children, name, attributes)
-        self._attach(element, node, conditions)
+        if len(attributes) == (name is not None):  # only a name: the common case
+            ports: dict[str, str] = {}
+            conditions: dict[str, str] = {}
+        else:
+            ports, conditions = _split_attributes(attributes)
+        plan = self._plans.get(node_id)
+        if self._has_rules or plan is None:
+            rule = self._substitution_for(node_id, name, path, scope + shown)
+            if rule is not None and not isinstance(rule, str):
+                node = self._substitute(element, rule, shown)
+                self._attach(element, node, conditions)  # BT.CPP keeps them on the substitute
+                elements[id(node)] = element
+                return node
+            plan = self._node_type(element, rule or node_id, document)
+        kind = plan[1]
+        count = len(element.children)
+        if count == 0 if kind == _CONTROL else count != (kind == _DECORATOR):
+            raise _children_error(element, kind, node_id)
+        if node_id == "ReactiveSequence":
+            self._check_reactive(element)
+        children = (
+            [
+                self._build(document, child, stack, elements, path + "/", scope)
+                for child in element.children
+            ]
+            if kind != _LEAF
+            else []
+        )
+        node = self._construct(element, plan, children, name, ports)
+        if conditions:
+            self._attach(element, node, conditions)
         elements[id(node)] = element
         return node
 
@@ -330,10 +361,29 @@ class Loader:
         except TreeDefinitionError as exc:
             raise relocate(exc, element) from None
 
-    def _node_type(self, element: Element, node_id: str, document: Document) -> type[Node]:
+    def _substitution_for(
+        self, node_id: str, name: str | None, path: str, scope: str
+    ) -> SubstitutionRule | None:
+        if not self._has_rules:
+            return None
+        return self._registry._substitution_for(node_id, name, (path, scope))
+
+    def _node_type(self, element: Element, node_id: str, document: Document) -> _Plan:
+        """The class registered as *node_id* and its kind (control, decorator, leaf)."""
+        plan = self._plans.get(node_id)
+        if plan is not None:
+            return plan
         registry = self._registry
         if node_id in registry:
-            return registry[node_id]
+            cls = registry[node_id]
+            if issubclass(cls, ControlNode):
+                kind = _CONTROL
+            elif issubclass(cls, DecoratorNode):
+                kind = _DECORATOR
+            else:
+                kind = _LEAF
+            plan = self._plans[node_id] = (cls, kind)
+            return plan
         hint = ""
         if node_id in document.trees:
             hint = f'; {node_id!r} is a tree: use <SubTree ID="{node_id}"/>'
@@ -345,31 +395,9 @@ class Loader:
                 hint = "; register its class with registry.register(...)"
         raise _error(element, f"unknown node ID {short_repr(node_id)}{hint}")
 
-    def _check_children(self, element: Element, cls: type[Node], node_id: str) -> None:
-        count = len(element.children)
-        if issubclass(cls, ControlNode):
-            if count == 0:
-                raise _error(
-                    element,
-                    f"{_describe(element)}: the control node {node_id} has no children; "
-                    "a control node needs at least one",
-                )
-        elif issubclass(cls, DecoratorNode):
-            if count != 1:
-                raise _error(
-                    element,
-                    f"{_describe(element)}: the decorator {node_id} must have exactly one "
-                    f"child, it has {count}",
-                )
-        elif count:
-            raise _error(
-                element, f"{_describe(element)}: the leaf node {node_id} cannot have children"
-            )
-
-    def _check_reactive(self, element: Element, node_id: str) -> None:
+    @staticmethod
+    def _check_reactive(element: Element) -> None:
         # BT.CPP's validator: a ReactiveSequence may have at most one AsyncSequence child.
-        if node_id != "ReactiveSequence":
-            return
         asynchronous = [
             child for child in element.children if _element_id(child) == "AsyncSequence"
         ]
@@ -380,20 +408,23 @@ class Loader:
                 "AsyncSequence child (they would run at the same time)",
             )
 
+    @staticmethod
     def _construct(
-        self,
         element: Element,
-        cls: type[Node],
+        plan: _Plan,
         children: list[Node],
         name: str | None,
         ports: dict[str, Any],
     ) -> Node:
+        cls, kind = plan
+        node: Node
         try:
-            if issubclass(cls, ControlNode):
-                return cls(*children, name=name, **ports)
-            if issubclass(cls, DecoratorNode):
-                return cls(children[0], name=name, **ports)
-            return cls(name=name, **ports)
+            if kind == _CONTROL:
+                node = cls(*children, name=name, **ports)
+            elif kind == _DECORATOR:
+                node = cls(children[0], name=name, **ports)
+            else:
+                node = cls(name=name, **ports)
         except TreeDefinitionError as exc:
             raise relocate(exc, element) from None
         except Exception as exc:
@@ -402,6 +433,7 @@ class Loader:
                 f"{_describe(element)}: creating {cls.__qualname__} raised "
                 f"{type(exc).__name__}: {exc}",
             ) from exc
+        return node
 
     def _build_subtree(
         self,
@@ -431,12 +463,12 @@ class Loader:
             raise _error(element, f"{_describe(element)}: a SubTree element cannot have children")
         name = attributes.pop("name", None)
         shown = name if name is not None else tree_id
-        rule = self._registry._substitution_for(tree_id, name, (prefix + shown, scope + shown))
+        rule = self._substitution_for(tree_id, name, prefix + shown, scope + shown)
         if rule is not None:  # BT.CPP 4.10 (#934): a SubTree instance can be replaced too
             conditions = _pop_conditions(attributes)
             if isinstance(rule, str):
-                node = self._construct(element, self._node_type(element, rule, document), [],
-                                       name, {})  # fmt: skip
+                plan = self._node_type(element, rule, document)
+                node = self._construct(element, plan, [], name, {})
             else:
                 node = self._substitute(element, rule, shown)
             self._attach(element, node, conditions)
@@ -491,6 +523,36 @@ def _pop_conditions(attributes: dict[str, str]) -> dict[str, str]:
         if keyword is not None:
             conditions[keyword] = value
     return conditions
+
+
+def _split_attributes(attributes: dict[str, str]) -> tuple[dict[str, str], dict[str, str]]:
+    """A node element's (ports, conditions): every attribute but ``ID`` and ``name``,
+    in document order, with the ``_`` ones handled as :func:`_pop_conditions` does."""
+    ports: dict[str, str] = {}
+    conditions: dict[str, str] = {}
+    for key, value in attributes.items():
+        if key == "name" or key == "ID":
+            continue
+        if key[:1] == "_" and key != "_autoremap":
+            keyword = CONDITION_ATTRIBUTES.get(key)
+            if keyword is not None:
+                conditions[keyword] = value
+        else:
+            ports[key] = value
+    return ports, conditions
+
+
+def _children_error(element: Element, kind: int, node_id: str) -> TreeDefinitionError:
+    """A control without children, a decorator without exactly one, a leaf with some."""
+    if kind == _CONTROL:
+        what = f"the control node {node_id} has no children; a control node needs at least one"
+    elif kind == _DECORATOR:
+        what = (
+            f"the decorator {node_id} must have exactly one child, it has {len(element.children)}"
+        )
+    else:
+        what = f"the leaf node {node_id} cannot have children"
+    return _error(element, f"{_describe(element)}: {what}")
 
 
 def _element_id(element: Element) -> str:

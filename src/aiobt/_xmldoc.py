@@ -9,7 +9,6 @@ line, which every load-time error reports, and bounds the nesting depth.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from xml.parsers import expat
 
 from ._exceptions import TreeDefinitionError
@@ -25,19 +24,31 @@ class XmlError(TreeDefinitionError):
     """An XML document is malformed, or uses a feature aiobt refuses (DTDs, entities)."""
 
 
-@dataclass(eq=False)
 class Element:
     """One XML element: tag, attributes in document order, children, and where it is."""
 
-    tag: str
-    attributes: dict[str, str]
-    source: str
-    line: int
-    children: list[Element] = field(default_factory=list)
+    __slots__ = ("attributes", "children", "line", "source", "tag")
+
+    def __init__(
+        self,
+        tag: str,
+        attributes: dict[str, str],
+        source: str,
+        line: int,
+        children: list[Element] | None = None,
+    ) -> None:
+        self.tag = tag
+        self.attributes = attributes
+        self.source = source
+        self.line = line
+        self.children: list[Element] = [] if children is None else children
 
     def where(self) -> str:
         """``"file.xml, line 12"``."""
         return f"{self.source}, line {self.line}"
+
+    def __repr__(self) -> str:
+        return f"Element({self.tag!r}, {self.attributes!r}, {self.where()!r})"
 
 
 class _Refused(Exception):
@@ -55,8 +66,10 @@ def parse_xml(text: str | bytes, source: str = "<string>") -> Element:
     """
     parser = expat.ParserCreate()
     parser.SetParamEntityParsing(expat.XML_PARAM_ENTITY_PARSING_NEVER)
-    stack: list[Element] = []
     roots: list[Element] = []
+    # The children lists of the open elements, innermost last (the document's first).
+    stack: list[list[Element]] = [roots]
+    push = stack.append
 
     def refuse(what: str) -> None:
         raise _Refused(
@@ -66,17 +79,14 @@ def parse_xml(text: str | bytes, source: str = "<string>") -> Element:
         )
 
     def start(tag: str, attributes: dict[str, str]) -> None:
-        if len(stack) >= MAX_DEPTH:
+        if len(stack) > MAX_DEPTH:
             raise _Refused(
                 f"elements are nested deeper than {MAX_DEPTH} levels; split the tree into SubTrees",
                 parser.CurrentLineNumber,
             )
-        element = Element(tag, attributes, source, parser.CurrentLineNumber)
-        if stack:
-            stack[-1].children.append(element)
-        else:
-            roots.append(element)
-        stack.append(element)
+        children: list[Element] = []
+        stack[-1].append(Element(tag, attributes, source, parser.CurrentLineNumber, children))
+        push(children)
 
     def end(tag: str) -> None:
         stack.pop()

@@ -115,6 +115,7 @@ async def test_a_task_left_running_is_reported() -> None:
         with pytest.raises(AssertionError) as caught:
             async with no_leaked_tasks("the mission"), tree:
                 assert await tree.tick_once() is SUCCESS
+        await anyio.wait_all_tasks_blocked()  # the helper has started (no "never awaited")
         outside.cancel_scope.cancel()
     message = str(caught.value)
     assert message.startswith("1 task(s) started in the mission still run after it ended")
@@ -150,11 +151,13 @@ async def test_an_error_in_the_block_is_not_hidden_by_a_leak() -> None:
     async def fail_after_leaking(tree: aiobt.Tree) -> None:
         async with no_leaked_tasks(), tree:
             await tree.tick_once()
+            await anyio.wait_all_tasks_blocked()  # the helper has started, and leaks
             raise KeyError("the real problem")
 
     async with anyio.create_task_group() as outside:
         with pytest.raises(KeyError, match="the real problem"):
             await fail_after_leaking(aiobt.Tree(StartsHelper(outside)))
+        await anyio.wait_all_tasks_blocked()  # the helper has started (no "never awaited")
         outside.cancel_scope.cancel()
 
 
@@ -190,4 +193,5 @@ async def test_runner_fails_when_a_tree_leaks_a_task() -> None:
         tree = aiobt.Tree(StartsHelper(outside), name="leaky")
         with pytest.raises(AssertionError, match="started in tree 'leaky' still run"):
             await TreeRunner().run(tree)
+        await anyio.wait_all_tasks_blocked()  # the helper has started (no "never awaited")
         outside.cancel_scope.cancel()
