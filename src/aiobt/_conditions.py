@@ -160,6 +160,9 @@ def _install(node: Node, conditions: Conditions) -> None:
     if node._conditions is not None and not getattr(cls, "_runs_conditions", False):
         node.__class__ = _conditioned(cls)
         node._fast = False
+        parent = node._parent
+        if parent is not None:
+            parent._fast = False  # a fast control ticks its children without checking them
 
 
 _SUBCLASSES: dict[type, type] = {}

@@ -30,11 +30,13 @@ class MemoryControl(ControlNode):
 
     A control whose children are all leaves that tick without a coroutine (``_fast``)
     is itself fast: :meth:`_tick_sync` runs the loop as plain calls, and its parent
-    calls it instead of awaiting :meth:`tick`.  The first thing that needs an await (a
-    child that is not fast, a leaf that returned an awaitable, a RUNNING child to halt)
-    hands over to :meth:`tick`, which carries on from the same child.  Controls of
-    controls stay awaited: a deep chain of plain calls crosses CPython 3.11's frame-stack
-    chunks on every tick, which costs more than the coroutines it saves.
+    calls it instead of awaiting :meth:`tick`.  It stays fast only while every child is
+    (conditions or tick hooks installed on a child clear the parent's flag too), so the
+    loop does not check them.  The first thing that needs an await (a leaf that returned
+    an awaitable, a RUNNING child to halt) hands over to :meth:`tick`, which carries on
+    from the same child.  Controls of controls stay awaited: a deep chain of plain calls
+    crosses CPython 3.11's frame-stack chunks on every tick, which costs more than the
+    coroutines it saves.
     """
 
     __slots__ = ("_handover", "_index", "_skipped")
@@ -160,9 +162,7 @@ class MemoryControl(ControlNode):
         count = len(children)
         next_on = self._next_on
         for index in range(self._index, count):
-            child = children[index]
-            if not child._fast:
-                return self._hand_over(index, _START)
+            child = children[index]  # fast, as every child of a fast control
             try:
                 status = child._tick_sync()  # type: ignore[assignment]
             except BaseException:
@@ -186,8 +186,14 @@ class MemoryControl(ControlNode):
             else:
                 raise self._idle_child(child)
         all_skipped = self._skipped == count
-        if not self._reset_completed_children():
-            return self._hand_over(count, _START)
+        if self._observers:
+            if not self._reset_completed_children():
+                return self._hand_over(count, _START)
+        else:  # _reset_completed_children() without the observer calls
+            for child in children:
+                if child._status is RUNNING:
+                    return self._hand_over(count, _START)
+                child._status = IDLE
         return self._finish(all_skipped)
 
     async def _settle(self, result: object) -> Status | None:

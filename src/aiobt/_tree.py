@@ -239,6 +239,8 @@ class Tree:
         if task_group is None:  # pragma: no cover - only if __aexit__ is called by hand
             return None
         absorbed = False
+        if isinstance(task_group, _AsyncioTasks):
+            task_group.closing()
         try:
             with anyio.CancelScope(shield=True):
                 await self.halt()
@@ -576,12 +578,20 @@ class _AsyncioTasks:
     trio keeps anyio's task group, a nursery, which costs little there.
     """
 
-    __slots__ = ("_error", "_tasks", "_tree")
+    __slots__ = ("_error", "_host", "_interrupted", "_tasks", "_tree")
 
     def __init__(self, tree: Tree) -> None:
         self._tree = tree
         self._tasks: list[asyncio.Task[None]] = []  # a few at a time: smaller than a set
         self._error: BaseException | None = None
+        # The task inside ``async with tree``: a task's error interrupts it, as a task
+        # group's does (None once it leaves the block, or if it was interrupted).
+        self._host: asyncio.Task[Any] | None = asyncio.current_task()
+        self._interrupted: asyncio.Task[Any] | None = None
+
+    def closing(self) -> None:
+        """The host is leaving the block: from now on an error waits for ``__aexit__``."""
+        self._host = None
 
     def cancel(self) -> None:
         """Cancel every task that is still running."""
@@ -603,8 +613,14 @@ class _AsyncioTasks:
     def _done(self, task: asyncio.Task[None]) -> None:
         self._tasks.remove(task)
         self._tree._live_tasks -= 1
-        if not task.cancelled() and self._error is None:
-            self._error = task.exception()
+        if task.cancelled() or self._error is not None:
+            return
+        self._error = error = task.exception()
+        host = self._host
+        if error is not None and host is not None and not host.done():
+            self._host = None
+            self._interrupted = host
+            host.cancel()  # out of the block, into Tree.__aexit__, which raises the error
 
     async def __aexit__(
         self,
@@ -620,7 +636,11 @@ class _AsyncioTasks:
                 cancelled = error
                 self.cancel()
         if self._error is not None:
-            raise self._error
+            interrupted = self._interrupted
+            if interrupted is not None:  # this cancellation was ours, not the caller's
+                interrupted.uncancel()
+            name = self._tree.name
+            raise BaseExceptionGroup(f"a task of tree {name!r} failed", [self._error])
         if cancelled is not None:
             raise cancelled
         return None

@@ -164,6 +164,10 @@ def test_fast_and_awaited_paths_agree(backend: str, spec: Leaf | Control, ticks:
     anyio.run(both, backend=backend)
 
 
+async def _no_op(node: aiobt.Node) -> None:
+    pass
+
+
 def test_which_nodes_are_fast() -> None:
     class Plain(aiobt.Condition):
         def check(self) -> bool:
@@ -188,3 +192,25 @@ def test_which_nodes_are_fast() -> None:
     assert not aiobt.SequenceWithMemory(Plain())._fast
     conditioned = Plain().with_conditions(skip_if="false")
     assert not conditioned._fast  # conditions wrap the tick
+    later = Plain()
+    parent = aiobt.Fallback(aiobt.AlwaysFailure(), later)
+    assert parent._fast
+    later.set_tick_hooks(pre_tick=_no_op)  # Groot2 breakpoints do this
+    assert not later._fast
+    assert not parent._fast  # a fast control does not check its children one by one
+
+
+@pytest.mark.anyio
+async def test_hooks_installed_between_ticks_run() -> None:
+    seen: list[str] = []
+    later = aiobt.AlwaysSuccess(name="later")
+    tree = aiobt.Tree(aiobt.Sequence(aiobt.AlwaysSuccess(name="first"), later, name="root"))
+    async with tree:
+        assert await tree.tick_exactly_once() is Status.SUCCESS
+
+        async def pre_tick(node: aiobt.Node) -> None:
+            seen.append(node.path)
+
+        later.set_tick_hooks(pre_tick=pre_tick)
+        assert await tree.tick_exactly_once() is Status.SUCCESS
+    assert seen == ["root/later"]
