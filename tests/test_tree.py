@@ -438,6 +438,49 @@ class TestUsageErrors:
             assert await tree.tick_while_running() is FAILURE
         assert len(caught) == 1
 
+    @pytest.mark.parametrize("driver", ["tick_exactly_once", "tick_once", "tick_while_running"])
+    @pytest.mark.parametrize("method", ["tick_exactly_once", "tick_once", "tick_while_running"])
+    async def test_tick_from_inside_its_own_tick(self, driver: str, method: str) -> None:
+        """A node ticking its own tree, in the tick's own task, is told so (not "another call")."""
+        caught: list[BaseException] = []
+
+        class Recursive(aiobt.Condition):
+            async def check(self) -> bool:
+                try:
+                    await getattr(self.tree, method)()
+                except aiobt.TreeUsageError as exc:
+                    caught.append(exc)
+                    return False
+                return True
+
+        async with aiobt.Tree(Recursive()) as tree:
+            assert await getattr(tree, driver)() is FAILURE
+        assert len(caught) == 1
+        assert "from inside its own tick" in str(caught[0])
+
+    async def test_a_task_started_from_inside_a_tick_is_another_task(self) -> None:
+        """Only the tree's own tasks are "inside" it: a task that user code starts during a
+        tick may halt the tree, which waits for the tick to end."""
+        order: list[str] = []
+
+        async def halt_it(tree: aiobt.Tree) -> None:
+            await tree.halt()
+            order.append("halted")
+
+        async with anyio.create_task_group() as outside:
+
+            class Starts(aiobt.Condition):
+                async def check(self) -> bool:
+                    outside.start_soon(halt_it, self.tree)
+                    await anyio.wait_all_tasks_blocked()  # halt_it waits for this tick
+                    order.append("tick ends")
+                    return True
+
+            async with aiobt.Tree(Starts()) as tree:
+                assert await tree.tick_exactly_once() is SUCCESS
+                await anyio.wait_all_tasks_blocked()
+        assert order == ["tick ends", "halted"]
+
     async def test_enter_twice(self) -> None:
         """Entering a tree that is already entered is a TreeUsageError."""
         tree = aiobt.Tree(Ok())

@@ -15,9 +15,10 @@ from __future__ import annotations
 
 import asyncio
 import math
+import sys
 from collections.abc import Awaitable, Callable, Coroutine, Mapping
-from contextvars import ContextVar
-from types import TracebackType
+from contextvars import ContextVar, copy_context
+from types import FrameType, TracebackType
 from typing import Any, Self
 
 import anyio
@@ -32,8 +33,10 @@ from ._status import FAILURE, IDLE, RUNNING, SUCCESS, Status
 
 __all__ = ["Tree"]
 
-# The tree whose tick_*() call the current task is inside (inherited by the tasks of its
-# Actions): halting a tree from inside its own tick would wait for itself forever.
+# Set in every task a tree starts (actions, timers) to that tree, and inherited by the
+# tasks those start: such a task must not tick or halt its own tree (a halt would wait
+# for the task itself).  The driving task is recognised by its tick frame instead
+# (Tree._inside_own_tick), so that a root tick sets no context variable.
 _TICKING: ContextVar[Tree | None] = ContextVar("aiobt_ticking_tree", default=None)
 
 
@@ -277,6 +280,7 @@ class Tree:
         return task_group.start_soon(self._run_task, function, name=name)
 
     async def _run_task(self, function: Callable[[], Coroutine[Any, Any, None]]) -> None:
+        _TICKING.set(self)  # in this task's own context (trio copies one per task)
         try:
             await function()
         finally:
@@ -391,7 +395,6 @@ class Tree:
         if self._driving or self._task_group is None or _TICKING.get() is self:
             self._begin()  # raises the error that applies
         self._driving = True
-        token = _TICKING.set(self)
         try:
             if self._halt_done is not None:
                 await self._wait_for_halt()
@@ -412,7 +415,6 @@ class Tree:
             return status
         finally:
             self._driving = False
-            _TICKING.reset(token)
 
     async def tick_once(self) -> Status:
         """Tick the root; while it returns RUNNING and the wake-up signal was emitted, tick again.
@@ -420,13 +422,13 @@ class Tree:
         Before each extra tick the tree passes through the event loop, so other ready
         tasks run first.  Returns IDLE if another task halted the tree meanwhile.
         """
-        token = self._begin()
+        self._begin()
         try:
             if self._halt_done is not None:
                 await self._wait_for_halt()
             return await self._tick_once(self._halts)
         finally:
-            self._end(token)
+            self._driving = False
 
     async def tick_while_running(self, max_sleep: float | None = None) -> Status:
         """Tick until the root returns SUCCESS, FAILURE or SKIPPED, and return that.
@@ -439,7 +441,7 @@ class Tree:
         """
         if max_sleep is not None and (not math.isfinite(max_sleep) or max_sleep < 0):
             raise ValueError(f"max_sleep must be None or a finite number >= 0, got {max_sleep!r}")
-        token = self._begin()
+        self._begin()
         try:
             if self._halt_done is not None:
                 await self._wait_for_halt()
@@ -454,7 +456,7 @@ class Tree:
                 if self._halts != halts:
                     return IDLE
         finally:
-            self._end(token)
+            self._driving = False
 
     async def _tick_once(self, halts: int) -> Status:
         status = await self._root_tick()
@@ -488,12 +490,12 @@ class Tree:
         while self._halt_done is not None:
             await self._halt_done.wait()
 
-    def _begin(self) -> object:
+    def _begin(self) -> None:
         if self._task_group is None:
             raise TreeUsageError(
                 f"tree {self.name!r} is not running; tick it inside 'async with tree:'"
             )
-        if _TICKING.get() is self:
+        if _TICKING.get() is self or (self._driving and self._inside_own_tick(1)):
             raise TreeUsageError(
                 f"tree {self.name!r} cannot be ticked from inside its own tick or one of its "
                 "actions; tick it from the task that drives it"
@@ -504,11 +506,20 @@ class Tree:
                 "tick a tree from one task at a time"
             )
         self._driving = True
-        return _TICKING.set(self)
 
-    def _end(self, token: Any) -> None:
-        self._driving = False
-        _TICKING.reset(token)
+    def _inside_own_tick(self, calls: int) -> bool:
+        # True if the caller runs inside one of this tree's tick_*() calls, in the same
+        # task (a coroutine's frame links back to the frame that awaits it), not counting
+        # the *calls* innermost ones (the call being begun).  Only called on the way to
+        # an error, or by halt().
+        frame: FrameType | None = sys._getframe(1)
+        while frame is not None:
+            if frame.f_code in _TICK_CODES and frame.f_locals.get("self") is self:
+                if not calls:
+                    return True
+                calls -= 1
+            frame = frame.f_back
+        return False
 
     # -- halting ------------------------------------------------------------------------
 
@@ -524,7 +535,7 @@ class Tree:
             TreeUsageError: called from inside one of this tree's own ticks or actions.
             NodeError: a node's cleanup raised.
         """
-        if _TICKING.get() is self:
+        if _TICKING.get() is self or (self._driving and self._inside_own_tick(0)):
             raise TreeUsageError(
                 f"tree {self.name!r} cannot be halted from inside its own tick or one of its "
                 "actions (it would wait for itself); return FAILURE instead, or halt it "
@@ -605,7 +616,11 @@ class _AsyncioTasks:
         self, function: Callable[..., Coroutine[Any, Any, None]], *args: Any, name: object = None
     ) -> asyncio.Task[None]:
         """Start ``function(*args)`` as an asyncio task."""
-        task = asyncio.get_running_loop().create_task(function(*args), name=str(name))
+        context = copy_context()  # what create_task would copy, marked as the tree's task
+        context.run(_TICKING.set, self._tree)
+        task = asyncio.get_running_loop().create_task(
+            function(*args), name=str(name), context=context
+        )
         self._tasks.append(task)
         task.add_done_callback(self._done)
         return task
@@ -644,6 +659,11 @@ class _AsyncioTasks:
         if cancelled is not None:
             raise cancelled
         return None
+
+
+_TICK_CODES = frozenset(
+    method.__code__ for method in (Tree.tick_exactly_once, Tree.tick_once, Tree.tick_while_running)
+)
 
 
 def _declare_ports(node: Node, board: Blackboard) -> None:
