@@ -646,7 +646,11 @@ class _AsyncioTasks:
         cancelled: BaseException | None = None
         while self._tasks:
             try:
-                await asyncio.wait(list(self._tasks))
+                if cancelled is None:
+                    await asyncio.wait(list(self._tasks))
+                else:  # cancelled once is enough: anyio would cancel us again at once
+                    with anyio.CancelScope(shield=True):
+                        await asyncio.wait(list(self._tasks))
             except asyncio.CancelledError as error:  # wait for them all the same
                 cancelled = error
                 self.cancel()
