@@ -64,18 +64,18 @@ class MemoryControl(ControlNode):
 
     async def tick(self) -> Status:
         """Tick from the remembered child on (see the class docstring)."""
-        handover = self._handover
-        if handover is not None:  # _tick_sync() started this tick, and needs an await
-            self._handover = None
+        if self._fast:
+            handover = self._handover
+            if handover is None:
+                result = self._tick_sync()
+                if result.__class__ is Status:
+                    return result
+                return await result  # type: ignore[misc, no-any-return]
+            self._handover = None  # _tick_sync() started this tick, and needs an await
             if handover is not _START:  # the current child's result
                 status = await self._settle(handover)
                 if status is not None:
                     return status
-        elif self._fast:
-            result = self._tick_sync()
-            if result.__class__ is Status:
-                return result
-            return await result  # type: ignore[misc, no-any-return]
         else:
             status = self._status
             if status is not RUNNING:
