@@ -403,7 +403,12 @@ class Tree:
             self._root_ticks += 1
             self._in_root_tick = True
             try:
-                status = await root.execute_tick()
+                if root._fast:  # as parents tick fast children: no coroutine
+                    status = root._tick_sync()  # type: ignore[assignment]
+                    if status.__class__ is not Status:
+                        status = await status  # type: ignore[misc]
+                else:
+                    status = await root.execute_tick()
             finally:
                 self._in_root_tick = False
                 done = self._root_tick_done
@@ -411,7 +416,9 @@ class Tree:
                     self._root_tick_done = None
                     done.set()
             if status is SUCCESS or status is FAILURE:
-                root.reset_status()
+                root._status = IDLE  # inlined reset_status()
+                if root._observers:
+                    root._notify(status, IDLE)
             return status
         finally:
             self._driving = False
