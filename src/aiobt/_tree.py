@@ -404,7 +404,7 @@ class Tree:
             self._in_root_tick = True
             try:
                 if root._fast:  # as parents tick fast children: no coroutine
-                    status = root._tick_sync()  # type: ignore[assignment]
+                    status = root._tick_sync()
                     if status.__class__ is not Status:
                         status = await status  # type: ignore[misc]
                 else:
