@@ -398,7 +398,7 @@ class Tree:
         try:
             if self._halt_done is not None:
                 await self._wait_for_halt()
-            # inlined _root_tick(): the hot path of a tick loop
+            # inlined _root_tick() (keep the two the same): the hot path of a tick loop
             root = self._root
             self._root_ticks += 1
             self._in_root_tick = True
@@ -477,11 +477,17 @@ class Tree:
         return status
 
     async def _root_tick(self) -> Status:
+        # tick_exactly_once() inlines this: keep the two the same.
         root = self._root
         self._root_ticks += 1
         self._in_root_tick = True
         try:
-            status = await root.execute_tick()
+            if root._fast:
+                status = root._tick_sync()
+                if status.__class__ is not Status:
+                    status = await status  # type: ignore[misc]
+            else:
+                status = await root.execute_tick()
         finally:
             self._in_root_tick = False
             done = self._root_tick_done
@@ -489,7 +495,9 @@ class Tree:
                 self._root_tick_done = None
                 done.set()
         if status is SUCCESS or status is FAILURE:
-            root.reset_status()
+            root._status = IDLE  # inlined reset_status()
+            if root._observers:
+                root._notify(status, IDLE)
         return status
 
     async def _wait_for_halt(self) -> None:
