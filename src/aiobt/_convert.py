@@ -46,6 +46,10 @@ def short_repr(value: Any) -> str:
 
 
 def _to_int(text: str) -> int:
+    try:
+        return int(text)  # the common case: decimal (int() ignores surrounding spaces)
+    except ValueError:
+        pass
     stripped = text.strip()
     if stripped[:2].lower() == "0x" or stripped[:3].lower() in ("-0x", "+0x"):
         return int(stripped, 16)

@@ -124,9 +124,11 @@ class Node:
         cls._derived_execute_tick = True
 
     def __init__(self, *, name: str | None = None, **ports: Any) -> None:
-        if name is not None and not isinstance(name, str):
+        if name is None:
+            name = self.node_id
+        elif not isinstance(name, str):
             raise TreeDefinitionError(f"a node name must be a str, not {type(name).__name__}")
-        self.name: str = self.node_id if name is None else name
+        self.name: str = name
         self._status: Status = IDLE
         self._tree: Tree | None = None
         self._parent: Node | None = None
@@ -451,9 +453,11 @@ class ControlNode(Node):
 
     def __init__(self, *children: Node, name: str | None = None, **ports: Any) -> None:
         super().__init__(name=name, **ports)
-        adopt = self._adopt
         for child in children:
-            adopt(child)
+            if isinstance(child, Node) and child._parent is None and child._tree is None:
+                child._parent = self  # what _adopt() does with a free node
+            else:
+                self._adopt(child)  # raises
         self._children: tuple[Node, ...] = children
 
     @property

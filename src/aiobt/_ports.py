@@ -330,23 +330,34 @@ def bind_ports(
                 f"{_where(node)}: {key!r} is not a port of {node.node_id} "
                 f"(its ports: {declared}); remove the attribute or declare the port"
             )
-        try:
-            ref = parse_ref(value, spec.name) if isinstance(value, str) else None
-        except PortError as exc:
-            raise PortError(f"{_where(node)}: {exc}") from None
-        if spec.direction is Direction.OUTPUT and not (isinstance(value, Ref) or ref):
+        if isinstance(value, str):  # XML's case: a {key}, or a literal to convert
+            try:
+                ref = parse_ref(value, spec.name)
+            except PortError as exc:
+                raise PortError(f"{_where(node)}: {exc}") from None
+            if ref is not None:
+                bindings[spec.name] = ref
+                continue
+        if spec.direction is Direction.OUTPUT and not isinstance(value, Ref):
             raise PortError(
                 f"{_where(node)}: output port {spec.name!r} must be bound to a blackboard "
                 f"key ({{key}} in XML, aiobt.Ref('key') in Python), not to {short_repr(value)}"
             )
         try:
-            converted = ref if ref is not None else spec.convert(value)
+            # spec.convert(), less the {key} check already made for a str
+            converted = (
+                convert_from_string(value, spec.type, spec.converter)
+                if isinstance(value, str)
+                else spec.convert(value)
+            )
         except (TypeError, ValueError) as exc:
             raise PortError(
                 f"{_where(node)}: port {spec.name!r} ({spec.python_type_name}) cannot take "
                 f"{short_repr(value)}: {_short(exc)}"
             ) from None
         bindings[spec.name] = converted
+    if len(bindings) == len(specs):  # every port is bound (bindings' keys are specs')
+        return bindings
     for name, spec in specs.items():
         if name in bindings:
             continue

@@ -16,21 +16,25 @@ Every error is a :class:`~aiobt.TreeDefinitionError` raised before any tick, who
 message starts with the file and line and names the node.
 
 How a load runs: :func:`~aiobt._xmldoc.parse_xml` turns the text into :class:`Element`
-objects (tag, attributes, children, line) in one expat pass; :meth:`Loader.read` checks
-the document's structure and collects its trees, includes and SubTree models into a
+objects (ElementTree elements that know their file and, on demand, their line): in one
+pass of the C parser for an ordinary document, through the safe expat parser for
+anything unusual (see :mod:`aiobt._xmldoc`).  :meth:`Loader.read` checks the
+document's structure and collects its trees, includes and SubTree models into a
 :class:`Document`; :meth:`Loader.build` then walks one tree's elements depth first,
 checking each element before its children (node ID, children count, ...) and calling
 the node's class after them.  The walk is the hot path of a load, so it looks each
 node ID up once per load (``Loader._plans``: the class and whether it is a control, a
-decorator or a leaf), copies no attribute dict when an element has only a name, and
-computes substitution paths only when the registry has substitution rules.
+decorator or a leaf), shares one empty dict for the ports and conditions of an element
+that has only a name, calls the class directly (``_construct()`` inlined), and
+computes substitution paths only when the registry has substitution rules.  No line
+number is looked up unless an error is raised.
 """
 
 from __future__ import annotations
 
 import difflib
 import os
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, TypeAlias
@@ -53,6 +57,7 @@ GENERIC_TAGS = frozenset({"Action", "Condition", "Control", "Decorator"})
 _CONTROL, _DECORATOR, _LEAF = 0, 1, 2
 _Plan: TypeAlias = "tuple[Callable[..., Node], int]"  # (a Node subclass, its kind)
 
+_NOTHING: dict[str, str] = {}  # the ports and conditions of an element with only a name
 _PORT_TAGS = {
     "input_port": Direction.INPUT,
     "output_port": Direction.OUTPUT,
@@ -96,8 +101,8 @@ def relocate(exc: TreeDefinitionError, element: Element) -> TreeDefinitionError:
 
 
 def _describe(element: Element) -> str:
-    name = element.attributes.get("name")
-    node_id = element.attributes.get("ID")
+    name = element.attrib.get("name")
+    node_id = element.attrib.get("ID")
     parts = [element.tag]
     if node_id is not None and element.tag in GENERIC_TAGS | {"SubTree"}:
         parts.append(f'ID="{node_id}"')
@@ -157,7 +162,7 @@ class Loader:
             raise _error(
                 root, f'the document element must be <root BTCPP_format="4">, not <{root.tag}>'
             )
-        version = root.attributes.get("BTCPP_format")
+        version = root.attrib.get("BTCPP_format")
         if version is not None and version.strip() != "4":
             raise _error(
                 root,
@@ -165,9 +170,9 @@ class Loader:
                 "(convert older files with BT.CPP's convert_v3_to_v4.py)",
             )
         if top:
-            document.main_tree = root.attributes.get("main_tree_to_execute")
+            document.main_tree = root.attrib.get("main_tree_to_execute")
         models_seen = False
-        for element in root.children:
+        for element in root:
             tag = element.tag
             if tag == "BehaviorTree":
                 self._add_tree(document, element, root, top=top)
@@ -186,9 +191,9 @@ class Loader:
                 )
 
     def _add_tree(self, document: Document, element: Element, root: Element, *, top: bool) -> None:
-        tree_id = element.attributes.get("ID")
+        tree_id = element.attrib.get("ID")
         if tree_id is None:
-            count = sum(1 for child in root.children if child.tag == "BehaviorTree")
+            count = sum(1 for child in root if child.tag == "BehaviorTree")
             if count > 1:
                 raise _error(element, "a <BehaviorTree> needs an ID when a file has several")
             tree_id = "MainTree"
@@ -202,22 +207,22 @@ class Loader:
                 element,
                 f"the tree ID {tree_id!r} is also a registered node ID; rename the tree",
             )
-        if len(element.children) != 1:
+        if len(element) != 1:
             raise _error(
                 element,
                 f'<BehaviorTree ID="{tree_id}"> must have exactly one root node, it has '
-                f"{len(element.children)}",
+                f"{len(element)}",
             )
-        document.trees[tree_id] = TreeDefinition(tree_id, element.children[0], element)
+        document.trees[tree_id] = TreeDefinition(tree_id, element[0], element)
         if top:
             document.own_trees.append(tree_id)
 
     def _include(
         self, document: Document, element: Element, directory: Path | None, seen: set[Path]
     ) -> None:
-        if "ros_pkg" in element.attributes:
+        if "ros_pkg" in element.attrib:
             raise _error(element, "<include ros_pkg=...> needs ROS; give a path instead")
-        raw = element.attributes.get("path")
+        raw = element.attrib.get("path")
         if not raw:
             raise _error(element, '<include> needs a path="..." attribute')
         path = Path(raw)
@@ -235,21 +240,21 @@ class Loader:
         self._read_into(document, text, str(path), path.parent, top=False, seen=seen | {path})
 
     def _read_models(self, document: Document, models: Element) -> None:
-        for element in models.children:
+        for element in models:
             if element.tag != "SubTree":
                 continue  # the palette of other node types is for Groot2; the classes rule
-            model_id = element.attributes.get("ID")
+            model_id = element.attrib.get("ID")
             if not model_id:
                 raise _error(element, "a <SubTree> model needs an ID")
             ports: dict[str, PortSpec] = {}
-            for port in element.children:
+            for port in element:
                 direction = _PORT_TAGS.get(port.tag)
-                port_name = port.attributes.get("name")
+                port_name = port.attrib.get("name")
                 if direction is None or not port_name:
                     raise _error(
                         port, "a port model is <input_port|output_port|inout_port name=...>"
                     )
-                default = port.attributes.get("default")
+                default = port.attrib.get("default")
                 ports[port_name] = PortSpec(
                     port_name,
                     direction,
@@ -291,7 +296,7 @@ class Loader:
             node = self._build_subtree(document, element, stack, elements, prefix, scope)
             elements[id(node)] = element
             return node
-        attributes = element.attributes
+        attributes = element.attrib
         if tag in GENERIC_TAGS:
             node_id = attributes.get("ID")
             if not node_id:
@@ -302,8 +307,7 @@ class Loader:
         shown = name if name is not None else node_id
         path = prefix + shown
         if len(attributes) == (name is not None):  # only a name: the common case
-            ports: dict[str, str] = {}
-            conditions: dict[str, str] = {}
+            ports = conditions = _NOTHING
         else:
             ports, conditions = _split_attributes(attributes)
         plan = self._plans.get(node_id)
@@ -315,21 +319,25 @@ class Loader:
                 elements[id(node)] = element
                 return node
             plan = self._node_type(element, rule or node_id, document)
-        kind = plan[1]
-        count = len(element.children)
+        cls, kind = plan
+        count = len(element)
         if count == 0 if kind == _CONTROL else count != (kind == _DECORATOR):
             raise _children_error(element, kind, node_id)
-        if node_id == "ReactiveSequence":
-            self._check_reactive(element)
-        children = (
-            [
+        if kind == _LEAF:
+            children: Sequence[Node] = ()
+        else:
+            if node_id == "ReactiveSequence":
+                self._check_reactive(element)
+            children = [
                 self._build(document, child, stack, elements, path + "/", scope)
-                for child in element.children
+                for child in element[:]  # a list: it iterates faster than the element
             ]
-            if kind != _LEAF
-            else []
-        )
-        node = self._construct(element, plan, children, name, ports)
+        try:  # _construct(), inlined: a decorator has one child, a leaf none
+            node = cls(*children, name=name, **ports)
+        except TreeDefinitionError as exc:
+            raise relocate(exc, element) from None
+        except Exception as exc:
+            raise _creation_error(element, cls, exc) from exc
         if conditions:
             self._attach(element, node, conditions)
         elements[id(node)] = element
@@ -398,9 +406,7 @@ class Loader:
     @staticmethod
     def _check_reactive(element: Element) -> None:
         # BT.CPP's validator: a ReactiveSequence may have at most one AsyncSequence child.
-        asynchronous = [
-            child for child in element.children if _element_id(child) == "AsyncSequence"
-        ]
+        asynchronous = [child for child in element if _element_id(child) == "AsyncSequence"]
         if len(asynchronous) > 1:
             raise _error(
                 element,
@@ -428,11 +434,7 @@ class Loader:
         except TreeDefinitionError as exc:
             raise relocate(exc, element) from None
         except Exception as exc:
-            raise _error(
-                element,
-                f"{_describe(element)}: creating {cls.__qualname__} raised "
-                f"{type(exc).__name__}: {exc}",
-            ) from exc
+            raise _creation_error(element, cls, exc) from exc
         return node
 
     def _build_subtree(
@@ -444,7 +446,7 @@ class Loader:
         prefix: str,
         scope: str,
     ) -> Node:
-        attributes = dict(element.attributes)
+        attributes = dict(element.attrib)
         tree_id = attributes.pop("ID", None)
         if not tree_id:
             raise _error(element, '<SubTree> needs an ID="..." attribute naming a <BehaviorTree>')
@@ -459,7 +461,7 @@ class Loader:
         if tree_id in stack:
             chain = " -> ".join([*stack, tree_id])
             raise _error(element, f"the SubTree {tree_id!r} contains itself ({chain})")
-        if element.children:
+        if len(element):
             raise _error(element, f"{_describe(element)}: a SubTree element cannot have children")
         name = attributes.pop("name", None)
         shown = name if name is not None else tree_id
@@ -542,14 +544,21 @@ def _split_attributes(attributes: dict[str, str]) -> tuple[dict[str, str], dict[
     return ports, conditions
 
 
+def _creation_error(
+    element: Element, cls: Callable[..., Node], exc: Exception
+) -> TreeDefinitionError:
+    return _error(
+        element,
+        f"{_describe(element)}: creating {cls.__qualname__} raised {type(exc).__name__}: {exc}",
+    )
+
+
 def _children_error(element: Element, kind: int, node_id: str) -> TreeDefinitionError:
     """A control without children, a decorator without exactly one, a leaf with some."""
     if kind == _CONTROL:
         what = f"the control node {node_id} has no children; a control node needs at least one"
     elif kind == _DECORATOR:
-        what = (
-            f"the decorator {node_id} must have exactly one child, it has {len(element.children)}"
-        )
+        what = f"the decorator {node_id} must have exactly one child, it has {len(element)}"
     else:
         what = f"the leaf node {node_id} cannot have children"
     return _error(element, f"{_describe(element)}: {what}")
@@ -557,5 +566,5 @@ def _children_error(element: Element, kind: int, node_id: str) -> TreeDefinition
 
 def _element_id(element: Element) -> str:
     if element.tag in GENERIC_TAGS:
-        return element.attributes.get("ID", "")
+        return element.attrib.get("ID", "")
     return element.tag
