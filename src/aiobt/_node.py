@@ -150,7 +150,13 @@ class Node:
     @property
     def path(self) -> str:
         """The node's path in its tree: the names from the root down, joined by ``/``."""
-        return self.name if self._path is None else self._path
+        path = self._path
+        if path is None:  # worked out on first use, and kept: a tree's shape is fixed
+            parent = self._parent
+            if parent is None or self._tree is None:
+                return self.name
+            path = self._path = f"{parent.path}/{self.name}"
+        return path
 
     @property
     def parent(self) -> Node | None:

@@ -56,11 +56,13 @@ class MemoryControl(ControlNode):
         # (a Status, or an awaitable of it), or _START to tick the current child.
         self._handover: object = None
         if self._fast:
-            self._fast = (
-                not self._asynchronous
-                and not self._keeps_index
-                and all(isinstance(child, LeafNode) and child._fast for child in children)
-            )
+            if self._asynchronous or self._keeps_index:
+                self._fast = False
+            else:
+                for child in children:  # (a loop: all() of a generator costs more here)
+                    if not child._fast or not isinstance(child, LeafNode):
+                        self._fast = False
+                        break
 
     async def tick(self) -> Status:
         """Tick from the remembered child on (see the class docstring)."""

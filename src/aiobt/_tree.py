@@ -150,10 +150,7 @@ class Tree:
                 )
             node._tree = self
             node._observers = observers
-            node._blackboard = board
-            parent = node._parent
-            # pre-order: the parent's _path is already set
-            node._path = node.name if parent is None else f"{parent._path}/{node.name}"
+            node._blackboard = board  # (node.path is worked out when first asked for)
             if node._ports:
                 _declare_ports(node, board)
             nodes.append(node)

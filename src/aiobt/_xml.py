@@ -281,10 +281,11 @@ class Loader:
         elements: dict[int, Element],
         prefix: str,
         scope: str = "",
+        depth: int = 1,
     ) -> Node:
         # prefix: the names of every ancestor (aiobt's node.path); scope: the names of the
-        # enclosing SubTree instances only (BT.CPP's path, which substitution rules use).
-        depth = prefix.count("/") + 1
+        # enclosing SubTree instances only (BT.CPP's path, which substitution rules use);
+        # depth: the element's level in the tree, SubTrees expanded (the root's is 1).
         if depth > MAX_DEPTH:
             raise _error(
                 element,
@@ -293,7 +294,7 @@ class Loader:
             )
         tag = element.tag
         if tag == "SubTree":
-            node = self._build_subtree(document, element, stack, elements, prefix, scope)
+            node = self._build_subtree(document, element, stack, elements, prefix, scope, depth)
             elements[id(node)] = element
             return node
         attributes = element.attrib
@@ -329,7 +330,7 @@ class Loader:
             if node_id == "ReactiveSequence":
                 self._check_reactive(element)
             children = [
-                self._build(document, child, stack, elements, path + "/", scope)
+                self._build(document, child, stack, elements, path + "/", scope, depth + 1)
                 for child in element[:]  # a list: it iterates faster than the element
             ]
         try:  # _construct(), inlined: a decorator has one child, a leaf none
@@ -445,6 +446,7 @@ class Loader:
         elements: dict[int, Element],
         prefix: str,
         scope: str,
+        depth: int,
     ) -> Node:
         attributes = dict(element.attrib)
         tree_id = attributes.pop("ID", None)
@@ -504,6 +506,7 @@ class Loader:
             elements,
             prefix + shown + "/",
             scope + shown + "/",
+            depth + 1,
         )
         try:
             node = SubTree(

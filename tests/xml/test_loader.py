@@ -993,6 +993,18 @@ class TestXmlSafety:
         error = load_error(registry, self.nested(5000))
         assert "nested deeper than 256 levels" in str(error)
 
+    def test_slashes_in_names_do_not_count_as_levels(self, registry: aiobt.Registry) -> None:
+        levels = 100
+        text = (
+            '<root BTCPP_format="4"><BehaviorTree>'
+            + '<Inverter name="a/b/c">' * levels
+            + "<AlwaysFailure/>"
+            + "</Inverter>" * levels
+            + "</BehaviorTree></root>"
+        )
+        tree = registry.load_xml(text)
+        assert len(tree.nodes) == levels + 1
+
 
 # -- the registry --------------------------------------------------------------------
 
