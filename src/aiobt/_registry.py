@@ -213,10 +213,11 @@ class Registry:
         known = self._known_trees().trees
         for tree_id, definition in document.trees.items():
             if tree_id in known:
+                where, line = document.locate(definition.element)
                 raise TreeDefinitionError(
-                    f"{definition.element.where()}: the tree ID {tree_id!r} is already registered",
-                    source=definition.element.source,
-                    line=definition.element.line,
+                    f"{where}, line {line}: the tree ID {tree_id!r} is already registered",
+                    source=where,
+                    line=line,
                 )
         self._documents.append(document)
         return list(document.trees)
@@ -230,6 +231,7 @@ class Registry:
         for document in self._documents:
             merged.trees.update(document.trees)
             merged.subtree_models.update(document.subtree_models)
+            merged.files += document.files
         return merged
 
     def load_xml(
@@ -253,6 +255,7 @@ class Registry:
         merged = self._known_trees()
         merged.trees.update(document.trees)
         merged.subtree_models.update(document.subtree_models)
+        merged.files += document.files
         merged.main_tree = document.main_tree
         merged.own_trees = document.own_trees
         merged.source = document.source
@@ -307,7 +310,7 @@ class Registry:
             element = elements.get(id(node)) if node is not None else None
             if element is None:
                 raise
-            raise relocate(exc, element) from None
+            raise relocate(exc, document, element) from None
         tree.script_enums.update(self._enums)
         return tree
 

@@ -15,19 +15,20 @@ The loader turns every element into the same node objects the Python API builds:
 Every error is a :class:`~aiobt.TreeDefinitionError` raised before any tick, whose
 message starts with the file and line and names the node.
 
-How a load runs: :func:`~aiobt._xmldoc.parse_xml` turns the text into :class:`Element`
-objects (ElementTree elements that know their file and, on demand, their line): in one
-pass of the C parser for an ordinary document, through the safe expat parser for
+How a load runs: :func:`~aiobt._xmldoc.parse_xml` turns the text into an
+:class:`~aiobt._xmldoc.XmlFile`: plain ElementTree elements, and their lines on demand;
+in one pass of the C parser for an ordinary document, through the safe expat parser for
 anything unusual (see :mod:`aiobt._xmldoc`).  :meth:`Loader.read` checks the
 document's structure and collects its trees, includes and SubTree models into a
-:class:`Document`; :meth:`Loader.build` then walks one tree's elements depth first,
-checking each element before its children (node ID, children count, ...) and calling
-the node's class after them.  The walk is the hot path of a load, so it looks each
-node ID up once per load (``Loader._plans``: the class and whether it is a control, a
-decorator or a leaf), shares one empty dict for the ports and conditions of an element
-that has only a name, calls the class directly (``_construct()`` inlined), and
-computes substitution paths only when the registry has substitution rules.  No line
-number is looked up unless an error is raised.
+:class:`Document`, which also keeps every file read: an error asks it for the file and
+line of its element (:meth:`Document.locate`).  :meth:`Loader.build` then walks one
+tree's elements depth first, checking each element before its children (node ID,
+children count, ...) and calling the node's class after them.  The walk is the hot
+path of a load, so it looks each node ID up once per load (``Loader._plans``: the class
+and whether it is a control, a decorator or a leaf), shares one empty dict for the
+ports and conditions of an element that has only a name, calls the class directly
+(``_construct()`` inlined), and computes the paths substitution rules match only when
+the registry has rules.  No line number is looked up unless an error is raised.
 """
 
 from __future__ import annotations
@@ -38,6 +39,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, TypeAlias
+from xml.etree.ElementTree import Element
 
 from ._conditions import CONDITION_ATTRIBUTES, attach_conditions
 from ._convert import convert_from_string, short_repr
@@ -45,7 +47,7 @@ from ._exceptions import TreeDefinitionError
 from ._node import ControlNode, DecoratorNode, Node
 from ._ports import REQUIRED, Direction, PortSpec, parse_ref
 from ._subtree import SubTree
-from ._xmldoc import MAX_DEPTH, Element, parse_xml
+from ._xmldoc import MAX_DEPTH, XmlFile, parse_xml
 
 if TYPE_CHECKING:
     from ._registry import Registry, SubstitutionRule
@@ -83,20 +85,39 @@ class Document:
     main_tree: str | None = None
     own_trees: list[str] = field(default_factory=list)  # of the top file, in order
     source: str = "<string>"  # the top file's name
+    files: list[XmlFile] = field(default_factory=list)  # every file read, which its
+    # elements do not know: an error asks here for an element's file and line
+
+    def locate(self, element: Element) -> tuple[str, int]:
+        """The file name and line of *element*, one of the elements of :attr:`files`."""
+        for file in self.files:
+            if element in file:
+                return file.source, file.line(element)
+        raise AssertionError(f"{element!r} is in none of the files read")  # pragma: no cover
+
+    def where(self, element: Element) -> str:
+        """``"file.xml, line 12"`` for *element*."""
+        source, line = self.locate(element)
+        return f"{source}, line {line}"
 
 
 def _error(
-    element: Element, message: str, cls: type[TreeDefinitionError] = TreeDefinitionError
+    document: Document,
+    element: Element,
+    message: str,
+    cls: type[TreeDefinitionError] = TreeDefinitionError,
 ) -> TreeDefinitionError:
-    return cls(f"{element.where()}: {message}", source=element.source, line=element.line)
+    source, line = document.locate(element)
+    return cls(f"{source}, line {line}: {message}", source=source, line=line)
 
 
-def relocate(exc: TreeDefinitionError, element: Element) -> TreeDefinitionError:
-    """*exc* with its message prefixed by *element*'s file and line (same type, same
-    attributes: it is the same exception object)."""
-    exc.args = (f"{element.where()}: {exc}", *exc.args[1:])
-    exc.source = element.source
-    exc.line = element.line
+def relocate(exc: TreeDefinitionError, document: Document, element: Element) -> TreeDefinitionError:
+    """*exc* with its message prefixed by the file and line of *element* (one of
+    *document*'s; same type, same attributes: it is the same exception object)."""
+    source, line = document.locate(element)
+    exc.args = (f"{source}, line {line}: {exc}", *exc.args[1:])
+    exc.source = source
+    exc.line = line
     return exc
 
 
@@ -157,14 +178,19 @@ class Loader:
         top: bool,
         seen: set[Path],
     ) -> None:
-        root = parse_xml(text, name)
+        file = parse_xml(text, name)
+        document.files.append(file)
+        root = file.root
         if root.tag != "root":
             raise _error(
-                root, f'the document element must be <root BTCPP_format="4">, not <{root.tag}>'
+                document,
+                root,
+                f'the document element must be <root BTCPP_format="4">, not <{root.tag}>',
             )
         version = root.attrib.get("BTCPP_format")
         if version is not None and version.strip() != "4":
             raise _error(
+                document,
                 root,
                 f'BTCPP_format="{version}" is not supported: aiobt reads format 4 '
                 "(convert older files with BT.CPP's convert_v3_to_v4.py)",
@@ -180,11 +206,12 @@ class Loader:
                 self._include(document, element, directory, seen)
             elif tag == "TreeNodesModel":
                 if models_seen:
-                    raise _error(element, "a file may have only one <TreeNodesModel>")
+                    raise _error(document, element, "a file may have only one <TreeNodesModel>")
                 models_seen = True
                 self._read_models(document, element)
             else:
                 raise _error(
+                    document,
                     element,
                     f"unexpected <{tag}> in <root>; expected <BehaviorTree>, <include> "
                     "or <TreeNodesModel>",
@@ -195,20 +222,26 @@ class Loader:
         if tree_id is None:
             count = sum(1 for child in root if child.tag == "BehaviorTree")
             if count > 1:
-                raise _error(element, "a <BehaviorTree> needs an ID when a file has several")
+                raise _error(
+                    document, element, "a <BehaviorTree> needs an ID when a file has several"
+                )
             tree_id = "MainTree"
         if tree_id in document.trees:
             first = document.trees[tree_id].element
             raise _error(
-                element, f"the tree ID {tree_id!r} is defined twice (first at {first.where()})"
+                document,
+                element,
+                f"the tree ID {tree_id!r} is defined twice (first at {document.where(first)})",
             )
         if tree_id in self._registry:
             raise _error(
+                document,
                 element,
                 f"the tree ID {tree_id!r} is also a registered node ID; rename the tree",
             )
         if len(element) != 1:
             raise _error(
+                document,
                 element,
                 f'<BehaviorTree ID="{tree_id}"> must have exactly one root node, it has '
                 f"{len(element)}",
@@ -221,21 +254,23 @@ class Loader:
         self, document: Document, element: Element, directory: Path | None, seen: set[Path]
     ) -> None:
         if "ros_pkg" in element.attrib:
-            raise _error(element, "<include ros_pkg=...> needs ROS; give a path instead")
+            raise _error(document, element, "<include ros_pkg=...> needs ROS; give a path instead")
         raw = element.attrib.get("path")
         if not raw:
-            raise _error(element, '<include> needs a path="..." attribute')
+            raise _error(document, element, '<include> needs a path="..." attribute')
         path = Path(raw)
         if not path.is_absolute():
             path = (directory or Path.cwd()) / path
         path = path.resolve()
         if path in seen:
-            raise _error(element, f"{raw!r} includes itself (through a chain of includes)")
+            raise _error(
+                document, element, f"{raw!r} includes itself (through a chain of includes)"
+            )
         try:
             text = path.read_text(encoding="utf-8")
         except OSError as exc:
             raise _error(
-                element, f"cannot read the included file {raw!r}: {exc.strerror or exc}"
+                document, element, f"cannot read the included file {raw!r}: {exc.strerror or exc}"
             ) from None
         self._read_into(document, text, str(path), path.parent, top=False, seen=seen | {path})
 
@@ -245,14 +280,16 @@ class Loader:
                 continue  # the palette of other node types is for Groot2; the classes rule
             model_id = element.attrib.get("ID")
             if not model_id:
-                raise _error(element, "a <SubTree> model needs an ID")
+                raise _error(document, element, "a <SubTree> model needs an ID")
             ports: dict[str, PortSpec] = {}
             for port in element:
                 direction = _PORT_TAGS.get(port.tag)
                 port_name = port.attrib.get("name")
                 if direction is None or not port_name:
                     raise _error(
-                        port, "a port model is <input_port|output_port|inout_port name=...>"
+                        document,
+                        port,
+                        "a port model is <input_port|output_port|inout_port name=...>",
                     )
                 default = port.attrib.get("default")
                 ports[port_name] = PortSpec(
@@ -284,10 +321,12 @@ class Loader:
         depth: int = 1,
     ) -> Node:
         # prefix: the names of every ancestor (aiobt's node.path); scope: the names of the
-        # enclosing SubTree instances only (BT.CPP's path, which substitution rules use);
+        # enclosing SubTree instances only (BT.CPP's path); only substitution rules read
+        # them, so they are kept up to date only when the registry has some.
         # depth: the element's level in the tree, SubTrees expanded (the root's is 1).
         if depth > MAX_DEPTH:
             raise _error(
+                document,
                 element,
                 f"the tree is nested deeper than {MAX_DEPTH} levels (SubTrees expanded: "
                 f"{' -> '.join(stack)}); split it or flatten it",
@@ -301,74 +340,84 @@ class Loader:
         if tag in GENERIC_TAGS:
             node_id = attributes.get("ID")
             if not node_id:
-                raise _error(element, f'<{tag}> needs an ID="..." attribute')
+                raise _error(document, element, f'<{tag}> needs an ID="..." attribute')
         else:
             node_id = tag
         name = attributes.get("name")
         shown = name if name is not None else node_id
-        path = prefix + shown
         if len(attributes) == (name is not None):  # only a name: the common case
             ports = conditions = _NOTHING
         else:
             ports, conditions = _split_attributes(attributes)
         plan = self._plans.get(node_id)
-        if self._has_rules or plan is None:
+        if self._has_rules:
+            path = prefix + shown
+            prefix = path + "/"  # the children's
             rule = self._substitution_for(node_id, name, path, scope + shown)
             if rule is not None and not isinstance(rule, str):
-                node = self._substitute(element, rule, shown)
-                self._attach(element, node, conditions)  # BT.CPP keeps them on the substitute
+                node = self._substitute(document, element, rule, shown)
+                # BT.CPP keeps the conditions on the substitute
+                self._attach(document, element, node, conditions)
                 elements[id(node)] = element
                 return node
-            plan = self._node_type(element, rule or node_id, document)
+            if rule:
+                plan = self._node_type(element, rule, document)
+        if plan is None:
+            plan = self._node_type(element, node_id, document)
         cls, kind = plan
         count = len(element)
         if count == 0 if kind == _CONTROL else count != (kind == _DECORATOR):
-            raise _children_error(element, kind, node_id)
+            raise _children_error(document, element, kind, node_id)
         if kind == _LEAF:
             children: Sequence[Node] = ()
         else:
             if node_id == "ReactiveSequence":
-                self._check_reactive(element)
+                self._check_reactive(document, element)
             children = [
-                self._build(document, child, stack, elements, path + "/", scope, depth + 1)
+                self._build(document, child, stack, elements, prefix, scope, depth + 1)
                 for child in element[:]  # a list: it iterates faster than the element
             ]
         try:  # _construct(), inlined: a decorator has one child, a leaf none
             node = cls(*children, name=name, **ports)
         except TreeDefinitionError as exc:
-            raise relocate(exc, element) from None
+            raise relocate(exc, document, element) from None
         except Exception as exc:
-            raise _creation_error(element, cls, exc) from exc
+            raise _creation_error(document, element, cls, exc) from exc
         if conditions:
-            self._attach(element, node, conditions)
+            self._attach(document, element, node, conditions)
         elements[id(node)] = element
         return node
 
     @staticmethod
-    def _substitute(element: Element, rule: Callable[[str], Node], name: str) -> Node:
+    def _substitute(
+        document: Document, element: Element, rule: Callable[[str], Node], name: str
+    ) -> Node:
         try:
             node = rule(name)
         except TreeDefinitionError as exc:
-            raise relocate(exc, element) from None
+            raise relocate(exc, document, element) from None
         except Exception as exc:
             raise _error(
-                element, f"{_describe(element)}: the substitution rule raised {exc!r}"
+                document, element, f"{_describe(element)}: the substitution rule raised {exc!r}"
             ) from exc
         if not isinstance(node, Node):
             raise _error(
+                document,
                 element,
                 f"{_describe(element)}: the substitution rule returned {node!r}, not a node",
             )
         return node
 
     @staticmethod
-    def _attach(element: Element, node: Node, conditions: dict[str, str]) -> None:
+    def _attach(
+        document: Document, element: Element, node: Node, conditions: dict[str, str]
+    ) -> None:
         if not conditions:
             return
         try:
             attach_conditions(node, conditions)
         except TreeDefinitionError as exc:
-            raise relocate(exc, element) from None
+            raise relocate(exc, document, element) from None
 
     def _substitution_for(
         self, node_id: str, name: str | None, path: str, scope: str
@@ -402,14 +451,15 @@ class Loader:
                 hint = "; did you mean " + " or ".join(repr(item) for item in close) + "?"
             else:
                 hint = "; register its class with registry.register(...)"
-        raise _error(element, f"unknown node ID {short_repr(node_id)}{hint}")
+        raise _error(document, element, f"unknown node ID {short_repr(node_id)}{hint}")
 
     @staticmethod
-    def _check_reactive(element: Element) -> None:
+    def _check_reactive(document: Document, element: Element) -> None:
         # BT.CPP's validator: a ReactiveSequence may have at most one AsyncSequence child.
         asynchronous = [child for child in element if _element_id(child) == "AsyncSequence"]
         if len(asynchronous) > 1:
             raise _error(
+                document,
                 element,
                 f"{_describe(element)}: a ReactiveSequence cannot have more than one "
                 "AsyncSequence child (they would run at the same time)",
@@ -417,6 +467,7 @@ class Loader:
 
     @staticmethod
     def _construct(
+        document: Document,
         element: Element,
         plan: _Plan,
         children: list[Node],
@@ -433,9 +484,9 @@ class Loader:
             else:
                 node = cls(name=name, **ports)
         except TreeDefinitionError as exc:
-            raise relocate(exc, element) from None
+            raise relocate(exc, document, element) from None
         except Exception as exc:
-            raise _creation_error(element, cls, exc) from exc
+            raise _creation_error(document, element, cls, exc) from exc
         return node
 
     def _build_subtree(
@@ -451,20 +502,26 @@ class Loader:
         attributes = dict(element.attrib)
         tree_id = attributes.pop("ID", None)
         if not tree_id:
-            raise _error(element, '<SubTree> needs an ID="..." attribute naming a <BehaviorTree>')
+            raise _error(
+                document, element, '<SubTree> needs an ID="..." attribute naming a <BehaviorTree>'
+            )
         definition = document.trees.get(tree_id)
         if definition is None:
             close = difflib.get_close_matches(tree_id, list(document.trees), n=3, cutoff=0.6)
             hint = (" did you mean " + " or ".join(map(repr, close)) + "?") if close else ""
             known = ", ".join(sorted(document.trees)) or "none"
             raise _error(
-                element, f"unknown tree ID {tree_id!r} (trees: {known});{hint}".rstrip(";")
+                document,
+                element,
+                f"unknown tree ID {tree_id!r} (trees: {known});{hint}".rstrip(";"),
             )
         if tree_id in stack:
             chain = " -> ".join([*stack, tree_id])
-            raise _error(element, f"the SubTree {tree_id!r} contains itself ({chain})")
+            raise _error(document, element, f"the SubTree {tree_id!r} contains itself ({chain})")
         if len(element):
-            raise _error(element, f"{_describe(element)}: a SubTree element cannot have children")
+            raise _error(
+                document, element, f"{_describe(element)}: a SubTree element cannot have children"
+            )
         name = attributes.pop("name", None)
         shown = name if name is not None else tree_id
         rule = self._substitution_for(tree_id, name, prefix + shown, scope + shown)
@@ -472,16 +529,16 @@ class Loader:
             conditions = _pop_conditions(attributes)
             if isinstance(rule, str):
                 plan = self._node_type(element, rule, document)
-                node = self._construct(element, plan, [], name, {})
+                node = self._construct(document, element, plan, [], name, {})
             else:
-                node = self._substitute(element, rule, shown)
-            self._attach(element, node, conditions)
+                node = self._substitute(document, element, rule, shown)
+            self._attach(document, element, node, conditions)
             return node
         autoremap_text = attributes.pop("_autoremap", "false")
         try:
             autoremap = bool(convert_from_string(autoremap_text, bool))
         except ValueError as exc:
-            raise _error(element, f"{_describe(element)}: _autoremap: {exc}") from None
+            raise _error(document, element, f"{_describe(element)}: _autoremap: {exc}") from None
         conditions = _pop_conditions(attributes)
         remapping: dict[str, Any] = {}
         for key, value in attributes.items():
@@ -493,6 +550,7 @@ class Loader:
             if spec.default is REQUIRED:
                 if not autoremap:
                     raise _error(
+                        document,
                         element,
                         f"{_describe(element)}: port {port!r} of SubTree {tree_id!r} has no "
                         "default in <TreeNodesModel>, so it must be remapped here",
@@ -513,8 +571,8 @@ class Loader:
                 child, subtree_id=tree_id, remapping=remapping, autoremap=autoremap, name=name
             )
         except TreeDefinitionError as exc:
-            raise relocate(exc, element) from None
-        self._attach(element, node, conditions)
+            raise relocate(exc, document, element) from None
+        self._attach(document, element, node, conditions)
         return node
 
 
@@ -548,15 +606,18 @@ def _split_attributes(attributes: dict[str, str]) -> tuple[dict[str, str], dict[
 
 
 def _creation_error(
-    element: Element, cls: Callable[..., Node], exc: Exception
+    document: Document, element: Element, cls: Callable[..., Node], exc: Exception
 ) -> TreeDefinitionError:
     return _error(
+        document,
         element,
         f"{_describe(element)}: creating {cls.__qualname__} raised {type(exc).__name__}: {exc}",
     )
 
 
-def _children_error(element: Element, kind: int, node_id: str) -> TreeDefinitionError:
+def _children_error(
+    document: Document, element: Element, kind: int, node_id: str
+) -> TreeDefinitionError:
     """A control without children, a decorator without exactly one, a leaf with some."""
     if kind == _CONTROL:
         what = f"the control node {node_id} has no children; a control node needs at least one"
@@ -564,7 +625,7 @@ def _children_error(element: Element, kind: int, node_id: str) -> TreeDefinition
         what = f"the decorator {node_id} must have exactly one child, it has {len(element)}"
     else:
         what = f"the leaf node {node_id} cannot have children"
-    return _error(element, f"{_describe(element)}: {what}")
+    return _error(document, element, f"{_describe(element)}: {what}")
 
 
 def _element_id(element: Element) -> str:

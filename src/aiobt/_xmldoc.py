@@ -1,19 +1,21 @@
-"""A small, safe XML reader: elements that know their line, and no entities.
+"""A small, safe XML reader: plain elements, their lines on demand, and no entities.
 
 The standard library's parsers expand entities defined in a DTD (the "billion laughs"
 bomb) and may fetch external ones.  BT.CPP files never need a DTD, so this reader
 refuses any DOCTYPE, entity declaration or external entity outright, before anything
-is expanded.  It also bounds the nesting depth, and every element can say which line
-it starts on, which every load-time error reports.
+is expanded.  It also bounds the nesting depth.  The result, an :class:`XmlFile`, holds
+plain :class:`xml.etree.ElementTree.Element` objects and can say which line each one
+starts on, which every load-time error reports.
 
 Two parsers, one result:
 
 * the common case, a ``str`` with neither ``<!DOCTYPE`` nor ``<!ENTITY`` (so no DTD,
   hence no entity can be declared) and no namespace (``xmlns``, ``xml:``), is parsed by
   the C-accelerated :class:`xml.etree.ElementTree.XMLParser`, which runs no Python code
-  per element.  It keeps no line numbers: an element knows only its position in
-  document order, and the first time a line is asked for (to report an error), the
-  text is parsed again by the safe parser below, whose start tags come in the same order;
+  per element.  It keeps no line numbers: the first time a line is asked for (to
+  report an error), the text is parsed again by the safe parser below, whose start
+  tags come in the same order, and an element's line is found by its position in
+  document order;
 * anything else (a DTD, which is then refused; bytes; namespaces; a malformed document;
   one nested too deeply) goes through expat directly, as defusedxml does, with Python
   handlers that refuse DTDs and entities and record each element's line.  Whatever the
@@ -24,16 +26,14 @@ Two parsers, one result:
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
-from collections.abc import Generator, Iterator
 from itertools import chain
 from operator import itemgetter
-from typing import TYPE_CHECKING, SupportsIndex, cast, overload
 from xml.parsers import expat
 
 from ._exceptions import TreeDefinitionError
 from ._node import MAX_DEPTH as NODE_MAX_DEPTH
 
-__all__ = ["MAX_DEPTH", "Element", "XmlError", "parse_xml"]
+__all__ = ["MAX_DEPTH", "XmlError", "XmlFile", "parse_xml"]
 
 MAX_DEPTH = NODE_MAX_DEPTH
 """The deepest element nesting accepted (BT.CPP 4.9+ has the same limit)."""
@@ -43,70 +43,50 @@ class XmlError(TreeDefinitionError):
     """An XML document is malformed, or uses a feature aiobt refuses (DTDs, entities)."""
 
 
-class _Origin:
-    """What the elements of one parse share: the file name, and the text, from which
-    the start line of every element is found on demand (and then kept)."""
+class XmlFile:
+    """One parsed text: its root element (a plain :class:`xml.etree.ElementTree.Element`,
+    whose descendants are too), its file name, and the line each element starts on,
+    found on demand (and then kept).
 
-    __slots__ = ("_lines", "_text", "source")
+    The elements know nothing of their file: the file is asked (:meth:`line`,
+    :meth:`where`), and it finds an element by its position in document order.
+    """
 
-    def __init__(self, text: str | bytes, source: str, lines: list[int] | None = None) -> None:
+    __slots__ = ("_indexes", "_lines", "_text", "root", "source")
+
+    def __init__(
+        self, root: ET.Element, text: str | bytes, source: str, lines: list[int] | None = None
+    ) -> None:
+        self.root = root
         self.source = source
         self._text = text
         self._lines = lines  # the start line of each element, in document order
+        self._indexes: dict[int, int] | None = None  # id(element) -> its position
 
-    def line(self, index: int) -> int:
+    def _positions(self) -> dict[int, int]:
+        indexes = self._indexes
+        if indexes is None:  # the elements stay alive: the root holds them
+            indexes = self._indexes = {id(e): i for i, e in enumerate(self.root.iter())}
+        return indexes
+
+    def __contains__(self, element: object) -> bool:
+        """Whether *element* is one of this file's (the very object)."""
+        return id(element) in self._positions()
+
+    def line(self, element: ET.Element) -> int:
+        """The line *element*'s start tag is on (it must be one of this file's)."""
         lines = self._lines
         if lines is None:  # the fast parser's: the safe one gives the lines
-            lines = self._lines = _parse_safe(self._text, self.source)._origin._lines
+            lines = self._lines = _parse_safe(self._text, self.source)._lines
             assert lines is not None
-        return lines[index]
+        return lines[self._positions()[id(element)]]
 
-
-class Element(ET.Element):
-    """One XML element: an :class:`xml.etree.ElementTree.Element` (``tag``, ``attrib`` in
-    document order, ``len(element)``, ``element[i]`` and iteration over the children)
-    that knows its file (:attr:`source`) and line (:attr:`line`)."""
-
-    __slots__ = ("_index", "_origin")
-    _origin: _Origin
-    _index: int  # the element's position in its document, in document order
-
-    if TYPE_CHECKING:  # the children (and descendants) are Elements too
-
-        def __iter__(self) -> Iterator[Element]: ...
-        def iter(self, tag: str | None = None) -> Generator[Element]: ...
-        @overload  # type: ignore[override]
-        def __getitem__(self, index: SupportsIndex, /) -> Element: ...
-        @overload
-        def __getitem__(self, index: slice, /) -> list[Element]: ...
-        def __getitem__(self, index: SupportsIndex | slice, /) -> Element | list[Element]: ...
-
-    @property
-    def attributes(self) -> dict[str, str]:
-        """The attributes, in document order (``attrib``)."""
-        return self.attrib
-
-    @property
-    def children(self) -> list[Element]:
-        """A new list of the child elements."""
-        return list(self)
-
-    @property
-    def source(self) -> str:
-        """The file name, or ``"<string>"``."""
-        return self._origin.source
-
-    @property
-    def line(self) -> int:
-        """The line the element's start tag is on."""
-        return self._origin.line(self._index)
-
-    def where(self) -> str:
+    def where(self, element: ET.Element) -> str:
         """``"file.xml, line 12"``."""
-        return f"{self.source}, line {self.line}"
+        return f"{self.source}, line {self.line(element)}"
 
     def __repr__(self) -> str:
-        return f"Element({self.tag!r}, {self.attrib!r}, {self.where()!r})"
+        return f"<XmlFile {self.source!r} <{self.root.tag}>>"
 
 
 class _Refused(Exception):
@@ -115,18 +95,24 @@ class _Refused(Exception):
         self.line = line
 
 
-# What only the safe parser handles: a DTD, and namespaces (the fast one resolves them).
-_SAFE_ONLY = ("<!DOCTYPE", "<!ENTITY", "xmlns", "xml:")
+def _needs_safe_parser(text: str) -> bool:
+    """Whether *text* has what only the safe parser handles: a DTD, or namespaces (the
+    fast one resolves them)."""
+    # "!" first: a search for one character is many times faster than one for a word,
+    # and a document without "!" (no comment, no CDATA) has no DTD either.
+    if "!" in text and ("<!DOCTYPE" in text or "<!ENTITY" in text):
+        return True
+    return "xmlns" in text or "xml:" in text
 
 
-def parse_xml(text: str | bytes, source: str = "<string>") -> Element:
-    """Parse *text* and return its root element.
+def parse_xml(text: str | bytes, source: str = "<string>") -> XmlFile:
+    """Parse *text*: its root element, and where each element is (:class:`XmlFile`).
 
     Raises:
         XmlError: the text is not well-formed XML, has a DTD or entity declarations,
             or nests elements deeper than :data:`MAX_DEPTH`.
     """
-    if isinstance(text, str) and not any(marker in text for marker in _SAFE_ONLY):
+    if isinstance(text, str) and not _needs_safe_parser(text):
         root = _parse_fast(text, source)
         if root is not None:
             return root
@@ -136,39 +122,34 @@ def parse_xml(text: str | bytes, source: str = "<string>") -> Element:
 _all_children = itemgetter(slice(None))
 
 
-def _parse_fast(text: str, source: str) -> Element | None:
-    """The root element, by the C parser; None if the safe parser must decide (the
-    text is malformed, or nests too deeply)."""
-    parser = ET.XMLParser(target=ET.TreeBuilder(element_factory=Element))
+def _parse_fast(text: str, source: str) -> XmlFile | None:
+    """The document, by the C parser; None if the safe parser must decide (the text is
+    malformed, or nests too deeply)."""
+    parser = ET.XMLParser()
     try:
         parser.feed(text)
-        root = cast(Element, parser.close())
+        root = parser.close()
     except (SyntaxError, ValueError):  # ET.ParseError; bad Unicode
         return None
     # Breadth first, level by level, in C: the number of levels is the nesting depth.
-    level: list[Element] = [root]
+    level: list[ET.Element] = [root]
     for _ in range(MAX_DEPTH):
         level = list(chain.from_iterable(map(_all_children, filter(len, level))))
         if not level:
             break
     else:
         return None
-    origin = _Origin(text, source)
-    for index, element in enumerate(root.iter()):
-        element._origin = origin
-        element._index = index
-    return root
+    return XmlFile(root, text, source)
 
 
-def _parse_safe(text: str | bytes, source: str) -> Element:
-    """The root element, by expat with handlers that refuse DTDs and entities."""
+def _parse_safe(text: str | bytes, source: str) -> XmlFile:
+    """The document, by expat with handlers that refuse DTDs and entities."""
     parser = expat.ParserCreate()
     parser.SetParamEntityParsing(expat.XML_PARAM_ENTITY_PARSING_NEVER)
-    lines: list[int] = []
-    origin = _Origin(text, source, lines)
-    roots: list[Element] = []
+    lines: list[int] = []  # the start line of each element, in document order
+    roots: list[ET.Element] = []
     # The open elements, innermost last, under a list that receives the document's.
-    stack: list[Element | list[Element]] = [roots]
+    stack: list[ET.Element | list[ET.Element]] = [roots]
 
     def refuse(what: str) -> None:
         raise _Refused(
@@ -183,9 +164,7 @@ def _parse_safe(text: str | bytes, source: str) -> Element:
                 f"elements are nested deeper than {MAX_DEPTH} levels; split the tree into SubTrees",
                 parser.CurrentLineNumber,
             )
-        element = Element(tag, attributes)
-        element._origin = origin
-        element._index = len(lines)
+        element = ET.Element(tag, attributes)
         lines.append(parser.CurrentLineNumber)
         stack[-1].append(element)
         stack.append(element)
@@ -229,4 +208,4 @@ def _parse_safe(text: str | bytes, source: str) -> Element:
         raise XmlError(f"{source}: the document nests too deeply", source=source) from None
     if not roots:  # pragma: no cover - expat reports "no element found" first
         raise XmlError(f"{source}: the document has no root element", source=source)
-    return roots[0]
+    return XmlFile(roots[0], text, source, lines)

@@ -1365,9 +1365,9 @@ class TestNodesModel:
 
     def test_parses_back(self, registry: aiobt.Registry) -> None:
         text = registry.tree_nodes_model()
-        element = parse_xml(text)  # aiobt's own (safe) reader accepts it
+        element = parse_xml(text).root  # aiobt's own (safe) reader accepts it
         assert element.tag == "root"
-        assert element.children[0].tag == "TreeNodesModel"
+        assert element[0].tag == "TreeNodesModel"
         assert registry.register_trees(text) == []  # a models-only document defines no tree
 
     def test_include_builtins(self, registry: aiobt.Registry) -> None:

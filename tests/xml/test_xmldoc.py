@@ -6,11 +6,13 @@ the safe expat parser for everything else, and lines found on demand.
 
 from __future__ import annotations
 
+import xml.etree.ElementTree as ET
+
 import pytest
 
 import aiobt
 from aiobt import _xmldoc
-from aiobt._xmldoc import MAX_DEPTH, Element, XmlError, parse_xml
+from aiobt._xmldoc import MAX_DEPTH, XmlError, XmlFile, parse_xml
 
 DOCUMENT = """<?xml version="1.0"?>
 <root BTCPP_format="4">
@@ -30,9 +32,9 @@ DOCUMENT = """<?xml version="1.0"?>
 """
 
 
-def outline(element: Element) -> list[tuple[str, dict[str, str], int, int]]:
+def outline(file: XmlFile) -> list[tuple[str, dict[str, str], int, int]]:
     """(tag, attributes, line, number of children) of every element, in document order."""
-    return [(e.tag, dict(e.attrib), e.line, len(e)) for e in element.iter()]
+    return [(e.tag, dict(e.attrib), file.line(e), len(e)) for e in file.root.iter()]
 
 
 def error_of(text: str) -> aiobt.TreeDefinitionError:
@@ -48,25 +50,25 @@ def test_both_parsers_give_the_same_elements_and_lines() -> None:
     assert [line for _, _, line, _ in outline(fast)] == [2, 4, 5, 6, 8, 10, 14]
 
 
-def test_element_interface() -> None:
-    root = parse_xml(DOCUMENT, "mission.xml")
-    tree = root[0]
-    assert isinstance(tree, Element)
-    assert tree.attributes == tree.attrib == {"ID": "Main"}
-    assert [child.tag for child in tree.children] == ["Sequence"]
-    assert tree.children == list(tree)
-    assert tree.source == "mission.xml"
-    assert tree.where() == "mission.xml, line 4"
-    assert repr(tree) == "Element('BehaviorTree', {'ID': 'Main'}, 'mission.xml, line 4')"
+def test_file_interface() -> None:
+    file = parse_xml(DOCUMENT, "mission.xml")
+    tree = file.root[0]
+    assert type(tree) is ET.Element  # plain elements: the file knows where they are
+    assert tree.attrib == {"ID": "Main"}
+    assert [child.tag for child in tree] == ["Sequence"]
+    assert file.source == "mission.xml"
+    assert tree in file
+    assert ET.Element("BehaviorTree", {"ID": "Main"}) not in file
+    assert file.where(tree) == "mission.xml, line 4"
+    assert repr(file) == "<XmlFile 'mission.xml' <root>>"
 
 
 def test_lines_are_found_only_when_asked(xml_parser: str) -> None:
-    root = parse_xml(DOCUMENT)
-    origin = root._origin
+    file = parse_xml(DOCUMENT)
     if xml_parser == "fast parser":
-        assert origin._lines is None  # nothing parsed again yet
-    assert root[0][0][1].line == 8
-    assert origin._lines == [2, 4, 5, 6, 8, 10, 14]
+        assert file._lines is None  # nothing parsed again yet
+    assert file.line(file.root[0][0][1]) == 8
+    assert file._lines == [2, 4, 5, 6, 8, 10, 14]
 
 
 @pytest.mark.parametrize(
@@ -86,19 +88,34 @@ def test_what_only_the_safe_parser_reads(
     calls: list[str | bytes] = []
     safe = _xmldoc._parse_safe
 
-    def spy(text: str | bytes, source: str) -> Element:
+    def spy(text: str | bytes, source: str) -> XmlFile:
         calls.append(text)
         return safe(text, source)
 
     monkeypatch.setattr(_xmldoc, "_parse_safe", spy)
     try:
-        root = parse_xml(text)
+        root = parse_xml(text).root
     except XmlError:
         pass
     else:  # names keep their prefix, as plain expat reports them
         assert all("{" not in element.tag for element in root.iter())
         assert all("{" not in key for key in root.attrib)
     assert calls == [text]
+
+
+@pytest.mark.parametrize(
+    ("text", "safe"),
+    [
+        ('<root BTCPP_format="4"/>', False),
+        ('<root BTCPP_format="4"><!-- hi! --><![CDATA[<!x>]]></root>', False),  # a "!"
+        ('<!DOCTYPE root>\n<root BTCPP_format="4"/>', True),
+        ('<root BTCPP_format="4"><x><!ENTITY a "b"></x></root>', True),
+        ('<root xmlns="urn:x" BTCPP_format="4"/>', True),
+        ('<root BTCPP_format="4" xml:lang="en"/>', True),
+    ],
+)
+def test_which_texts_need_the_safe_parser(text: str, safe: bool) -> None:
+    assert _xmldoc._needs_safe_parser(text) is safe
 
 
 def test_a_doctype_is_still_refused() -> None:
@@ -117,7 +134,7 @@ def nested(depth: int) -> str:
 
 
 def test_the_depth_limit_and_its_line(xml_parser: str) -> None:
-    assert len(list(parse_xml(nested(MAX_DEPTH)).iter())) == MAX_DEPTH  # accepted
+    assert len(list(parse_xml(nested(MAX_DEPTH)).root.iter())) == MAX_DEPTH  # accepted
     if xml_parser == "fast parser":  # the C parser takes the deepest accepted document
         assert _xmldoc._parse_fast(nested(MAX_DEPTH), "<string>") is not None
         assert _xmldoc._parse_fast(nested(MAX_DEPTH + 1), "<string>") is None
