@@ -131,34 +131,7 @@ class Tree:
         """Enum names scripts of this tree can use (``registry.register_enum`` fills it)."""
 
     def _adopt(self, root: Node, board: Blackboard, nodes: list[Node]) -> None:
-        # Pre-order, without recursion (a generated tree may be deep).
-        stack: list[tuple[Node, Blackboard, int]] = [(root, board, 1)]
-        pop = stack.pop
-        push = stack.extend
-        observers = self._observers
-        while stack:
-            node, board, depth = pop()
-            if depth > MAX_DEPTH:
-                raise TreeDefinitionError(
-                    f"node {node.path!r} ({node.node_id}) is nested deeper than {MAX_DEPTH} "
-                    "levels (each level is one nested tick); split the tree into smaller ones"
-                )
-            if node._tree is not None:
-                raise TreeDefinitionError(
-                    f"node {node.path!r} ({node.node_id}) appears twice in the tree; "
-                    "create a new node instance for every place in a tree"
-                )
-            node._tree = self
-            node._observers = observers
-            node._blackboard = board  # (node.path is worked out when first asked for)
-            if node._ports:
-                _declare_ports(node, board)
-            nodes.append(node)
-            children = node.children
-            if children:
-                inner = node._scope_for_children(board)
-                depth += 1
-                push([(child, inner, depth) for child in reversed(children)])
+        _adopt(self, root, board, 1, self._observers, nodes.append)
 
     # -- structure ----------------------------------------------------------------------
 
@@ -680,6 +653,43 @@ class _AsyncioTasks:
 _TICK_CODES = frozenset(
     method.__code__ for method in (Tree.tick_exactly_once, Tree.tick_once, Tree.tick_while_running)
 )
+
+
+def _adopt(
+    tree: Tree,
+    node: Node,
+    board: Blackboard,
+    depth: int,
+    observers: list[Observer],
+    append: Callable[[Node], None],
+) -> None:
+    """Adopt *node* and its descendants into *tree*, in pre-order.
+
+    Recursive, which costs less than a stack of tuples: the depth is checked before
+    going deeper, so this takes at most MAX_DEPTH + 1 frames.
+    """
+    if depth > MAX_DEPTH:
+        raise TreeDefinitionError(
+            f"node {node.path!r} ({node.node_id}) is nested deeper than {MAX_DEPTH} "
+            "levels (each level is one nested tick); split the tree into smaller ones"
+        )
+    if node._tree is not None:
+        raise TreeDefinitionError(
+            f"node {node.path!r} ({node.node_id}) appears twice in the tree; "
+            "create a new node instance for every place in a tree"
+        )
+    node._tree = tree
+    node._observers = observers
+    node._blackboard = board  # (node.path is worked out when first asked for)
+    if node._ports:
+        _declare_ports(node, board)
+    append(node)
+    children = node.children
+    if children:
+        inner = node._scope_for_children(board)
+        depth += 1
+        for child in children:
+            _adopt(tree, child, inner, depth, observers, append)
 
 
 def _declare_ports(node: Node, board: Blackboard) -> None:
