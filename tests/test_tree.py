@@ -481,6 +481,20 @@ class TestUsageErrors:
                 await anyio.wait_all_tasks_blocked()
         assert order == ["tick ends", "halted"]
 
+    def test_depth_limit(self) -> None:
+        """A tree may nest 256 levels; deeper, even 20,000 levels, is a TreeDefinitionError."""
+
+        def chain(levels: int) -> aiobt.Node:
+            node: aiobt.Node = Ok()
+            for _ in range(levels - 1):
+                node = aiobt.Inverter(node)
+            return node
+
+        assert len(aiobt.Tree(chain(256)).nodes) == 256
+        for levels in (257, 20_000):
+            with pytest.raises(aiobt.TreeDefinitionError, match="nested deeper than 256 levels"):
+                aiobt.Tree(chain(levels))
+
     async def test_enter_twice(self) -> None:
         """Entering a tree that is already entered is a TreeUsageError."""
         tree = aiobt.Tree(Ok())
