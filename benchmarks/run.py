@@ -5,6 +5,7 @@ Usage (from the repository root)::
     uv run --group bench python benchmarks/run.py          # full run, with the peers
     uv run python benchmarks/run.py --quick                # smoke run, a few seconds
     uv run python benchmarks/run.py --out results.json     # also writes results.md
+    uv run --group bench python benchmarks/run.py --readme # and puts it into the READMEs
 
 Without the ``bench`` dependency group the peers (py_trees, async_btree, BT.CPP through
 behaviortreepy) are not installed: the run says which it did not find and measures
@@ -34,6 +35,7 @@ from _floors import FLOORS, measure_floors
 from _latency import measure_idle, measure_wake_latency
 from _loading import measure_script, measure_xml_load
 from _peers import PEERS, find_peers, measure_peer
+from _readme import update_readmes
 from _report import check_targets, render
 from _timing import Budget, Rate, machine_info, pool
 from _workloads_aiobt import VARIANTS as AIOBT_VARIANTS
@@ -89,8 +91,15 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--quick", action="store_true", help="a smoke run of a few seconds")
     parser.add_argument("--out", type=Path, help="the JSON results file (markdown next to it)")
+    parser.add_argument(
+        "--readme",
+        action="store_true",
+        help="also put the report into benchmarks/README.md and README.md (full runs only)",
+    )
     args = parser.parse_args(argv)
     quick: bool = args.quick
+    if quick and args.readme:
+        parser.error("--readme is for full runs: a --quick run's figures mean nothing")
     out: Path = args.out or HERE / ("results-quick.json" if quick else "results.json")
     budget = (
         Budget(batches=3, batch_seconds=0.01) if quick else Budget(batches=3, batch_seconds=0.1)
@@ -142,6 +151,10 @@ def main(argv: list[str] | None = None) -> int:
     out.write_text(json.dumps(results, indent=2) + "\n", encoding="utf-8")
     out.with_suffix(".md").write_text(report, encoding="utf-8")
     _say(f"written: {out} and {out.with_suffix('.md')}")
+    if args.readme:
+        command = " ".join(part for part in results["command"].split() if part != "--readme")
+        for written in update_readmes(report, command, HERE.parent):
+            _say(f"written: {written}")
     failed = [row for row in results["concurrency"] if "error" in row]
     return 1 if failed else 0
 

@@ -73,3 +73,49 @@ def test_quick_run_writes_results(quick_run: tuple[str, Path]) -> None:
     assert results["xml"]["nodes"] == 1_000
     assert {target["key"] for target in results["targets"]} >= {"a", "e_cpu", "xml"}
     assert out.with_suffix(".md").read_text(encoding="utf-8") == stdout.rstrip("\n") + "\n"
+
+
+def test_the_readmes_take_a_report(tmp_path: Path) -> None:
+    """``run.py --readme``: the whole report into benchmarks/README.md, a summary into
+    README.md; the rest of both files is kept."""
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    try:
+        from _readme import update_readmes
+    finally:
+        sys.path.remove(str(ROOT / "benchmarks"))
+    (tmp_path / "benchmarks").mkdir()
+    (tmp_path / "benchmarks" / "README.md").write_text(
+        "# Benchmarks\n\nintro\n\n## Latest results\n\nold table\n", encoding="utf-8"
+    )
+    (tmp_path / "README.md").write_text(
+        "# aiobt\n\n## Benchmarks\n\nold\n\n## Development\n\nkept\n", encoding="utf-8"
+    )
+    report = (ROOT / "benchmarks" / "results.md").read_text(encoding="utf-8")
+    command = "uv run --group bench python benchmarks/run.py"
+    written = update_readmes(report, command, tmp_path)
+    assert written == [tmp_path / "benchmarks" / "README.md", tmp_path / "README.md"]
+    bench = written[0].read_text(encoding="utf-8")
+    assert bench.startswith("# Benchmarks\n\nintro\n\n## Latest results\n")
+    assert "old table" not in bench
+    assert f"```\n{command}\n```" in bench
+    assert "### Targets" in bench
+    readme = written[1].read_text(encoding="utf-8")
+    assert readme.startswith("# aiobt\n\n## Benchmarks\n")
+    assert readme.endswith("## Development\n\nkept\n")
+    assert "\nold\n" not in readme
+    assert "| aiobt vs |" in readme
+    assert "| target | measured | met |" in readme
+    assert "Python 3." in readme
+
+
+def test_readme_is_refused_for_a_quick_run() -> None:
+    finished = subprocess.run(
+        [sys.executable, str(RUN), "--quick", "--readme"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=60,
+        check=False,
+    )
+    assert finished.returncode == 2
+    assert "--readme is for full runs" in finished.stderr
