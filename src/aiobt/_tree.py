@@ -318,7 +318,7 @@ class Tree:
     def _sleeper(self, max_sleep: float | None) -> Awaitable[object]:
         # What to await for the wake-up signal, while none is pending.  On asyncio,
         # without a bound, a bare future, which the wake-up sets (and forgets): no
-        # coroutine stays suspended for it, which is a fifth of what an idle tree weighs.
+        # coroutine stays suspended for it (a quarter of a KiB per sleeping tree).
         loop = self._loop
         if loop is not None and max_sleep is None:
             future: asyncio.Future[None] = loop.create_future()
