@@ -373,10 +373,10 @@ class Loader:
         else:
             if node_id == "ReactiveSequence":
                 self._check_reactive(document, element)
-            children = [
-                self._build(document, child, stack, elements, prefix, scope, depth + 1)
-                for child in element[:]  # a list: it iterates faster than the element
-            ]
+            children = []  # (a loop: a comprehension is one more call on 3.11)
+            depth += 1
+            for child in element[:]:  # a list: it iterates faster than the element
+                children.append(self._build(document, child, stack, elements, prefix, scope, depth))
         try:  # _construct(), inlined: a decorator has one child, a leaf none
             node = cls(*children, name=name, **ports)
         except TreeDefinitionError as exc:
