@@ -967,3 +967,26 @@ class TestFunctionNodes:
             r"has type int, and a port of type str",
         ):
             aiobt.Tree(aiobt.Sequence(positive(x="{k}"), add_numbers(1, tag="{k}")))
+
+
+@pytest.mark.parametrize("name", ["a b", "1st", "_hidden", "name", "ID", "a.b", "x/y"])
+def test_a_port_name_must_be_an_xml_attribute_name(name: str) -> None:
+    """BT.CPP's IsAllowedPortName, when the class is made: a port is an XML attribute."""
+    with pytest.raises(PortError, match="is not a port name"):
+
+        class Odd(aiobt.SyncAction):
+            goal = Input(str, name=name)
+
+            def run(self) -> bool:
+                return True
+
+
+def test_ordinary_port_names_are_allowed() -> None:
+    class Fine(aiobt.SyncAction):
+        goal = Input(str, name="target_2")
+        speed = Input(float, default=1.0)
+
+        def run(self) -> bool:
+            return True
+
+    assert set(Fine._port_specs) == {"target_2", "speed"}

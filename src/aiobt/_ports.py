@@ -38,7 +38,17 @@ from ._exceptions import BlackboardError, PortError
 if TYPE_CHECKING:
     from ._node import Node
 
-__all__ = ["REQUIRED", "Direction", "InOut", "Input", "Output", "PortSpec", "Ref", "parse_ref"]
+__all__ = [
+    "REQUIRED",
+    "Direction",
+    "InOut",
+    "Input",
+    "Output",
+    "PortSpec",
+    "Ref",
+    "allowed_port_name",
+    "parse_ref",
+]
 
 T = TypeVar("T")
 
@@ -280,6 +290,19 @@ class InOut(_Port[T]):
         node._write_port(self.spec, value)
 
 
+_FORBIDDEN_IN_PORT_NAMES = frozenset("<>&\"'/\\:*?|.")
+
+
+def allowed_port_name(name: str) -> bool:
+    """BT.CPP's ``IsAllowedPortName``: starts with a letter, no whitespace nor markup or
+    path characters, not ``name`` or ``ID`` (ports are XML attributes)."""
+    return (
+        name[:1].isalpha()
+        and name not in ("name", "ID")
+        and not any(char.isspace() or char in _FORBIDDEN_IN_PORT_NAMES for char in name)
+    )
+
+
 # -- binding and access (called by Node) -------------------------------------------------
 
 
@@ -304,6 +327,12 @@ def collect_specs(
                 f'name="{attribute}")'
             )
         spec = value._finish(cls)
+        if not allowed_port_name(spec.name):
+            raise PortError(
+                f"{cls.__qualname__}.{attribute}: {spec.name!r} is not a port name (ports "
+                "are XML attributes): it must start with a letter, hold no whitespace nor "
+                "any of < > & \" ' / \\ : * ? | . and be neither name nor ID"
+            )
         specs[spec.name] = spec
     return specs
 

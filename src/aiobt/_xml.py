@@ -45,7 +45,7 @@ from ._conditions import CONDITION_ATTRIBUTES, attach_conditions
 from ._convert import convert_from_string, short_repr
 from ._exceptions import TreeDefinitionError
 from ._node import ControlNode, DecoratorNode, Node
-from ._ports import REQUIRED, Direction, PortSpec, parse_ref
+from ._ports import REQUIRED, Direction, PortSpec, allowed_port_name, parse_ref
 from ._subtree import SubTree
 from ._xmldoc import MAX_DEPTH, XmlFile, parse_xml
 
@@ -290,6 +290,14 @@ class Loader:
                         document,
                         port,
                         "a port model is <input_port|output_port|inout_port name=...>",
+                    )
+                if not allowed_port_name(port_name):
+                    raise _error(
+                        document,
+                        port,
+                        f"{short_repr(port_name)} is not a port name: it must start with a "
+                        "letter, hold no whitespace nor any of < > & \" ' / \\ : * ? | . "
+                        "and be neither name nor ID (the SubTree's attributes are its ports)",
                     )
                 default = port.attrib.get("default")
                 ports[port_name] = PortSpec(

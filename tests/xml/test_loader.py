@@ -486,6 +486,19 @@ class TestSubTrees:
         with pytest.raises(aiobt.TreeDefinitionError, match="only one <TreeNodesModel>"):
             registry.load_xml(base.format("<TreeNodesModel/><TreeNodesModel/>"))
 
+    @pytest.mark.parametrize("name", [" ", "1x", "a b", "name", "ID", "a.b", "_x", "a:b"])
+    def test_model_port_names_must_be_port_names(self, registry: aiobt.Registry, name: str) -> None:
+        """A port model name becomes a SubTree attribute: BT.CPP's IsAllowedPortName rule
+        (found by the XML fuzz: a model port named " " wrote a file that did not load)."""
+        model = f'<input_port name="{name}" default="x"/>'
+        text = (
+            '<root BTCPP_format="4"><BehaviorTree ID="S"><AlwaysSuccess/></BehaviorTree>\n'
+            f'<TreeNodesModel><SubTree ID="S">{model}</SubTree></TreeNodesModel></root>'
+        )
+        with pytest.raises(aiobt.TreeDefinitionError, match=r"line 2: .* is not a port name"):
+            registry.load_xml(text)
+        assert registry.load_xml(text.replace(f'name="{name}"', 'name="ok_name2"'))
+
 
 # -- includes ------------------------------------------------------------------------
 
