@@ -140,13 +140,30 @@ def read_document(source: str | os.PathLike[str]) -> tuple[str, str, Path | None
         raise TreeDefinitionError("the XML text is empty; pass XML text or a file path")
     path = Path(source)
     try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, ValueError) as exc:  # ValueError: a NUL in the path, bad UTF-8
-        reason = getattr(exc, "strerror", None) or exc
+        text = _read_tree_file(path)
+    except (OSError, ValueError) as exc:
         raise TreeDefinitionError(
-            f"cannot read the tree file {short_repr(str(path))}: {reason}", source=str(path)
+            f"cannot read the tree file {short_repr(str(path))}: {_reason(exc)}",
+            source=str(path),
         ) from None
     return text, str(path), path.resolve().parent
+
+
+def _read_tree_file(path: Path) -> str:
+    """The text of a tree file (UTF-8).
+
+    Raises:
+        OSError: it cannot be read.
+        ValueError: a NUL in the path, bad UTF-8, or not a regular file (a device such
+            as /dev/zero, or a pipe, would never end).
+    """
+    if path.exists() and not path.is_file() and not path.is_dir():
+        raise ValueError("not a regular file")
+    return path.read_text(encoding="utf-8")
+
+
+def _reason(exc: OSError | ValueError) -> object:
+    return getattr(exc, "strerror", None) or exc
 
 
 class Loader:
@@ -267,10 +284,10 @@ class Loader:
                 document, element, f"{raw!r} includes itself (through a chain of includes)"
             )
         try:
-            text = path.read_text(encoding="utf-8")
-        except OSError as exc:
+            text = _read_tree_file(path)
+        except (OSError, ValueError) as exc:
             raise _error(
-                document, element, f"cannot read the included file {raw!r}: {exc.strerror or exc}"
+                document, element, f"cannot read the included file {raw!r}: {_reason(exc)}"
             ) from None
         self._read_into(document, text, str(path), path.parent, top=False, seen=seen | {path})
 

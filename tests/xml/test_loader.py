@@ -585,6 +585,23 @@ class TestIncludes:
         with pytest.raises(aiobt.TreeDefinitionError, match=rf"^{path}, line 3: {message}"):
             registry.load_xml(path)
 
+    def test_an_included_file_that_is_not_utf8_or_not_a_file(
+        self, registry: aiobt.Registry, tmp_path: Path
+    ) -> None:
+        """Bad UTF-8 in an included file used to escape as UnicodeDecodeError; a device
+        such as /dev/zero would be read forever."""
+        (tmp_path / "binary.xml").write_bytes(b"\xff\xfe<root/>")
+        top = tmp_path / "top.xml"
+        for included, reason in (("binary.xml", "can't decode"), ("/dev/zero", "not a regular")):
+            top.write_text(f'<root BTCPP_format="4">\n<include path="{included}"/>\n</root>')
+            with pytest.raises(
+                aiobt.TreeDefinitionError,
+                match=rf"^{top}, line 2: cannot read the included file '{included}': .*{reason}",
+            ):
+                registry.load_xml(top)
+        with pytest.raises(aiobt.TreeDefinitionError, match="'/dev/zero': not a regular file"):
+            registry.load_xml("/dev/zero")
+
 
 # -- load-time errors ----------------------------------------------------------------
 
