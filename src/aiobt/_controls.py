@@ -601,7 +601,12 @@ def _enum_or(
 
 
 def _parse_int(text: str) -> int | None:
-    return int(text) if _INT.fullmatch(text) is not None else None
+    if _INT.fullmatch(text) is None:
+        return None
+    try:
+        return int(text)
+    except ValueError:  # more digits than int() converts: out of range, as in BT.CPP
+        return None
 
 
 def switch_case_matches(variable: str, case: str, enums: Mapping[str, int] | None = None) -> bool:

@@ -36,7 +36,10 @@ def _literal(text: Any) -> Any:
         return text
     stripped = text.strip()
     if _INT.fullmatch(stripped):
-        return int(stripped)
+        try:
+            return int(stripped)
+        except ValueError:  # more digits than int() converts (sys.get_int_max_str_digits)
+            return text
     try:
         value = float(stripped)
     except ValueError:

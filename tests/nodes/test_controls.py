@@ -1355,6 +1355,7 @@ class TestSwitch:
         ("1e400", "2e400", False),  # out of range
         ("1e-400", "0", False),  # out of range too
         ("1e-400", "1e-400", True),
+        ("9" * 5000, "9" * 4999 + "8", False),  # more digits than int() converts: no error
     ],
 )
 def test_switch_case_matching(variable: str, case: str, expected: bool) -> None:

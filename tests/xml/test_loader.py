@@ -428,6 +428,19 @@ class TestSubTrees:
         assert isinstance(sub, SubTree)
         assert sub.scope.snapshot() == {"where": 42, "p": [1, 2, 3]}
 
+    def test_a_literal_of_thousands_of_digits_stays_text(self, registry: aiobt.Registry) -> None:
+        """Found by the XML fuzz: int() refuses more than 4,300 digits (Python 3.11's
+        int_max_str_digits), and that ValueError escaped from the SubTree's literal."""
+        digits = "9" * 5000
+        text = (
+            '<root BTCPP_format="4" main_tree_to_execute="M">'
+            f'<BehaviorTree ID="M"><SubTree ID="S" lit="{digits}"/></BehaviorTree>'
+            '<BehaviorTree ID="S"><AlwaysSuccess/></BehaviorTree></root>'
+        )
+        sub = registry.load_xml(text).nodes[0]
+        assert isinstance(sub, SubTree)
+        assert sub.remapping == {"lit": digits}
+
     @pytest.mark.anyio
     async def test_root_prefix_in_remapping(self, registry: aiobt.Registry) -> None:
         text = (
